@@ -1,0 +1,39 @@
+# wavefoil-routes: two commands on a fresh machine, `make run` and `make test`.
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed
+TESTSTAMP := $(VENV)/.installed-test
+
+.PHONY: run test bench lint report clean
+
+$(BIN)/python:
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+
+$(STAMP): $(BIN)/python pyproject.toml
+	$(BIN)/python -m pip install --quiet -e .
+	touch $@
+
+$(TESTSTAMP): $(BIN)/python pyproject.toml
+	$(BIN)/python -m pip install --quiet -e '.[dev]'
+	touch $@ $(STAMP)
+
+run: $(STAMP)
+	$(BIN)/wavefoil-routes run configs/study_default.yaml --out results/default
+
+test: $(TESTSTAMP)
+	$(BIN)/python -m pytest -q
+
+bench: $(TESTSTAMP)
+	$(BIN)/python bench/run.py --out bench/latest.json
+
+lint: $(TESTSTAMP)
+	$(BIN)/ruff check wavefoil_routes tests bench
+	$(BIN)/ruff format --check wavefoil_routes tests bench
+
+report: $(STAMP)
+	$(BIN)/python docs/make_report.py
+
+clean:
+	rm -rf $(VENV) results build *.egg-info

@@ -1,0 +1,44 @@
+# Case vessel of the route study (Boeckmann, Steen & Myrhaug, "Fuel savings for a general cargo
+# ship employing retractable bow foils"): Table 1 (main particulars) and Table 2 (wavefoils).
+kind: ship
+name: general_cargo
+description: 100 m general cargo vessel with two retractable bow foils
+source: Route study, Tables 1-2 and section 4.1
+service_speed_kn: 14
+hull:
+  lpp_m: 99.90
+  lwl_m: 106.61
+  loa_m: 110.39
+  beam_m: 19.39
+  draught_m: 6.00
+  displacement_m3: 7706.41
+  wetted_surface_m2: 2588.62
+  waterplane_area_m2: 1687.55
+  cb: 0.612
+  cp: 0.616
+  cm: 0.993
+  cwp: 0.816
+  pitch_gyradius_frac_lpp: 0.25
+  screws: single
+above_water:
+  front_area_m2: 400
+  side_area_m2: 1161
+resistance:
+  method: hollenbach
+  hollenbach_curve: mean
+propulsion:
+  eta_d: 0.6
+  eta_s: 0.97
+  mcr_kw: 3900
+wind:
+  cx_curve: blendermann1994_offshore_supply_vessel
+foils:
+  section: naca0015
+  span_m: 8.50
+  root_chord_m: 3.20
+  tip_chord_m: 2.00
+  span_slope_deg: 6.0
+  pitch_deg: 0.0
+  x_quarter_chord_from_ap_m: 94.448
+  count: 2
+  n_sections: 4

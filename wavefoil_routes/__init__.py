@@ -1,0 +1,18 @@
+"""wavefoil-routes: what fuel does a ship save on a real route with retractable bow foils?
+
+The public API is re-exported here as it is built: configs (``load_ship``, ``load_study``),
+the study runner, and the result tables as pandas DataFrames.
+"""
+
+from __future__ import annotations
+
+from importlib.metadata import PackageNotFoundError, version
+
+from .config import load_routes, load_ship, load_study
+
+try:
+    __version__ = version("wavefoil-routes")
+except PackageNotFoundError:  # pragma: no cover - running from a source tree
+    __version__ = "0.0.0+unknown"
+
+__all__ = ["__version__", "load_ship", "load_study", "load_routes"]

@@ -1,0 +1,69 @@
+"""Command-line interface: a thin Typer layer over the package's Python API.
+
+Exit codes: 0 success, 2 bad usage, config or input data (one-line message on stderr),
+1 runtime failure. Each command group lives in its own module of this package; no physics here.
+"""
+
+from __future__ import annotations
+
+import sys
+
+import typer
+
+from ..errors import ModelError, UserInputError
+from . import config_cmd, foil, hindcast, hydro, ship, study, tables
+
+CONTEXT = {"help_option_names": ["-h", "--help"]}
+
+app = typer.Typer(
+    name="wavefoil-routes",
+    help="Fuel savings of a ship fitted with retractable bow foils (wavefoils) on real routes.",
+    context_settings=CONTEXT,
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+
+app.add_typer(ship.app, name="ship", context_settings=CONTEXT)
+app.add_typer(config_cmd.app, name="config", context_settings=CONTEXT)
+app.add_typer(foil.app, name="foil", context_settings=CONTEXT)
+app.add_typer(hydro.app, name="hydro", context_settings=CONTEXT)
+app.add_typer(tables.app, name="tables", context_settings=CONTEXT)
+app.add_typer(hindcast.app, name="hindcast", context_settings=CONTEXT)
+study.register(app)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Console-script entry point; maps the package's errors to exit codes."""
+    try:
+        app(args=argv, standalone_mode=False)
+    except UserInputError as exc:
+        typer.echo(f"error: {exc}", err=True)
+        return 2
+    except ModelError as exc:
+        typer.echo(f"error: {exc}", err=True)
+        return 1
+    except KeyboardInterrupt:
+        typer.echo("interrupted", err=True)
+        return 130
+    except typer.Exit as exc:
+        return exc.exit_code
+    except typer.Abort:
+        typer.echo("aborted", err=True)
+        return 1
+    except Exception as exc:  # click's usage errors and anything unexpected
+        import click
+
+        if isinstance(exc, click.exceptions.ClickException):
+            exc.show()
+            return exc.exit_code
+        raise
+    return 0
+
+
+def _entry() -> None:  # pragma: no cover
+    sys.exit(main())
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

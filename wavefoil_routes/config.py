@@ -1,0 +1,505 @@
+"""Validated configuration: ships, foils, routes and studies, loaded from YAML.
+
+Every model forbids unknown keys, so a misspelt key is an error that names the key and the file.
+Values carry their unit in their name (``lpp_m``, ``span_slope_deg``, ``brake_power_kw``): the
+config is an edge of the package, and conversion to SI happens when the physics reads it.
+
+Relative paths inside a config file are resolved against the folder of that file, so a study can
+be run from any working directory.
+
+This module holds no physics.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from datetime import datetime
+from pathlib import Path
+from typing import Annotated, Any, Literal, TypeVar
+
+import yaml
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    ValidationError,
+    field_validator,
+    model_validator,
+)
+
+from .errors import ConfigError
+
+__all__ = [
+    "StrictModel",
+    "HullConfig",
+    "AboveWaterConfig",
+    "ResistanceConfig",
+    "PropulsionConfig",
+    "WindConfig",
+    "FoilConfig",
+    "ShipConfig",
+    "RouteConfig",
+    "RoutesConfig",
+    "RouteLegConfig",
+    "HindcastConfig",
+    "StudyConfig",
+    "load_config",
+    "load_ship",
+    "load_routes",
+    "load_study",
+    "config_kind",
+    "config_hash",
+]
+
+Positive = Annotated[float, Field(gt=0)]
+Fraction = Annotated[float, Field(gt=0, le=1)]
+
+
+class StrictModel(BaseModel):
+    """Base of every config model: unknown keys are errors, values are validated on assignment."""
+
+    model_config = ConfigDict(extra="forbid", validate_assignment=True, protected_namespaces=())
+
+
+# --------------------------------------------------------------------------------------------
+# Ship
+# --------------------------------------------------------------------------------------------
+
+
+class HullConfig(StrictModel):
+    """Main particulars of the hull at the loading condition studied.
+
+    Lengths in metres, areas in square metres, volume in cubic metres. Form coefficients are
+    dimensionless and referred to Lpp, B and T unless stated.
+    """
+
+    lpp_m: Annotated[float, Field(gt=10, lt=500, description="Length between perpendiculars [m]")]
+    lwl_m: Annotated[float, Field(gt=10, lt=520, description="Length on the waterline [m]")]
+    los_m: float | None = Field(
+        None, gt=10, lt=550, description="Length over wetted surface [m]; default = lwl_m"
+    )
+    loa_m: float | None = Field(None, gt=10, lt=550, description="Length overall [m]")
+    beam_m: Annotated[float, Field(gt=1, lt=80, description="Breadth on the waterline [m]")]
+    draught_m: Annotated[float, Field(gt=0.5, lt=30, description="Draught amidships [m]")]
+    trim_m: float = Field(0.0, ge=-10, le=10, description="Draught aft minus draught fwd [m]")
+    displacement_m3: Positive = Field(description="Volume displacement [m^3]")
+    wetted_surface_m2: float | None = Field(None, gt=0, description="Wetted surface [m^2]")
+    waterplane_area_m2: float | None = Field(None, gt=0, description="Waterplane area [m^2]")
+    cb: Fraction = Field(description="Block coefficient [-]")
+    cp: Fraction = Field(description="Prismatic coefficient [-]")
+    cm: Fraction = Field(description="Midship-section coefficient [-]")
+    cwp: Fraction = Field(description="Waterplane-area coefficient [-]")
+    lcb_from_ap_m: float | None = Field(
+        None, description="Longitudinal centre of buoyancy forward of the AP [m]; default Lpp/2"
+    )
+    offsets_file: Path | None = Field(
+        None, description="CSV of hull offsets (see docs/seakeeping.md); default: parametric hull"
+    )
+    pitch_gyradius_frac_lpp: float = Field(
+        0.25, gt=0.1, lt=0.5, description="Pitch radius of gyration / Lpp [-]"
+    )
+    kg_m: float | None = Field(None, gt=0, description="Vertical centre of gravity above keel [m]")
+    propeller_diameter_m: float | None = Field(None, gt=0, description="Propeller diameter [m]")
+    screws: Literal["single", "twin"] = "single"
+    n_rudders: int = Field(1, ge=0, le=4)
+    n_brackets: int = Field(0, ge=0, le=4)
+    n_bossings: int = Field(0, ge=0, le=4)
+    n_thrusters: int = Field(0, ge=0, le=6)
+
+    @model_validator(mode="after")
+    def _lengths_consistent(self) -> HullConfig:
+        if not 0.8 * self.lpp_m <= self.lwl_m <= 1.25 * self.lpp_m:
+            raise ValueError(
+                f"lwl_m = {self.lwl_m} m is not within 0.8-1.25 x lpp_m = {self.lpp_m} m"
+            )
+        if not 2.0 < self.lpp_m / self.beam_m < 12.0:
+            raise ValueError(f"L/B = {self.lpp_m / self.beam_m:.2f} is outside 2-12")
+        if not 1.0 < self.beam_m / self.draught_m < 8.0:
+            raise ValueError(f"B/T = {self.beam_m / self.draught_m:.2f} is outside 1-8")
+        return self
+
+    @property
+    def los(self) -> float:
+        """Length over wetted surface (defaults to Lwl). [m]"""
+        return self.los_m if self.los_m is not None else self.lwl_m
+
+
+class AboveWaterConfig(StrictModel):
+    """Projected areas of the ship above the waterline."""
+
+    front_area_m2: Positive = Field(description="Projected front (transverse) area A_X [m^2]")
+    side_area_m2: Positive = Field(description="Projected side (lateral) area A_Y [m^2]")
+
+
+class ResistanceConfig(StrictModel):
+    """Calm-water resistance model."""
+
+    method: Literal["hollenbach", "table"] = "hollenbach"
+    hollenbach_curve: Literal["mean", "minimum"] = "mean"
+    hollenbach_screws: Literal["single", "twin"] | None = Field(
+        None, description="Hollenbach coefficient set; default = hull.screws"
+    )
+    correlation_allowance: bool = Field(
+        False, description="Add C_A = (0.35 - 0.002 Lpp) 1e-3 (Lpp < 175 m)"
+    )
+    table_file: Path | None = Field(
+        None,
+        description="CSV with speed_kn and resistance_kn (or brake_power_kw) when method=table",
+    )
+
+    @model_validator(mode="after")
+    def _table_needs_file(self) -> ResistanceConfig:
+        if self.method == "table" and self.table_file is None:
+            raise ValueError("method 'table' needs table_file (CSV with speed_kn, resistance_kn)")
+        return self
+
+
+class PropulsionConfig(StrictModel):
+    """Propulsion and transmission efficiencies and engine rating."""
+
+    eta_d: float = Field(0.6, gt=0.2, le=0.9, description="Propulsive efficiency eta_D [-]")
+    eta_s: float = Field(0.97, gt=0.8, le=1.0, description="Shaft/transmission efficiency [-]")
+    mcr_kw: Positive = Field(description="Main engine maximum continuous rating [kW]")
+
+
+class WindConfig(StrictModel):
+    """Wind resistance (Eq. 3 of the route study)."""
+
+    cx_curve: str = Field(
+        "blendermann1994_offshore_supply_vessel",
+        description="Name of a packaged C_X(beta) table (wavefoil-routes ship wind-curves)",
+    )
+    air_density_kg_m3: float = Field(1.225, gt=1.0, lt=1.4)
+    include_own_air_drag: bool = Field(
+        True,
+        description="Apply Eq. 3 with the apparent wind, so the ship's own air drag counts in calm air",
+    )
+
+
+class FoilConfig(StrictModel):
+    """Geometry and section of one pair of bow foils (port and starboard).
+
+    The span axis runs outboard from the root at the hull; ``span_slope_deg`` is the angle of
+    the span axis below the horizontal (tip down). The quarter-chord line is unswept.
+    """
+
+    section: str = Field("naca0015", description="Packaged section name or CSV path")
+    span_m: Positive = Field(description="Span of one foil, root to tip [m]")
+    root_chord_m: Positive
+    tip_chord_m: Positive
+    span_slope_deg: float = Field(6.0, ge=-30, le=45, description="Span axis slope, tip down [deg]")
+    pitch_deg: float = Field(0.0, ge=-20, le=20, description="Fixed pitch angle, nose up [deg]")
+    x_quarter_chord_from_ap_m: float = Field(description="Quarter chord forward of the AP [m]")
+    root_depth_m: float | None = Field(
+        None, gt=0, description="Root quarter-chord depth below calm waterline [m]"
+    )
+    root_offset_m: float | None = Field(
+        None, ge=0, description="Root distance from the centreline [m]; default half-breadth there"
+    )
+    count: int = Field(2, ge=1, le=4, description="Number of foils (port + starboard = 2)")
+    n_sections: int = Field(4, ge=1, le=50, description="Spanwise sections per foil")
+    effective_aspect_ratio: float | None = Field(
+        None, gt=0.5, lt=30, description="Aspect ratio for the finite-span correction [-]"
+    )
+    reynolds_number: float | None = Field(
+        None, gt=1e4, lt=1e9, description="Re of the static table; default from chord and speed"
+    )
+
+    @model_validator(mode="after")
+    def _taper(self) -> FoilConfig:
+        if self.tip_chord_m > self.root_chord_m * 2:
+            raise ValueError("tip_chord_m is more than twice root_chord_m")
+        return self
+
+    @property
+    def area_m2(self) -> float:
+        """Planform area of one foil. [m^2]"""
+        return 0.5 * (self.root_chord_m + self.tip_chord_m) * self.span_m
+
+
+class ShipConfig(StrictModel):
+    """A ship: hull, above-water areas, resistance, propulsion, wind and foils."""
+
+    kind: Literal["ship"] = "ship"
+    name: str
+    description: str = ""
+    source: str = ""
+    hull: HullConfig
+    above_water: AboveWaterConfig
+    resistance: ResistanceConfig = ResistanceConfig()
+    propulsion: PropulsionConfig
+    wind: WindConfig = WindConfig()
+    foils: FoilConfig | None = None
+    service_speed_kn: float | None = Field(None, gt=0, lt=40)
+
+
+# --------------------------------------------------------------------------------------------
+# Routes
+# --------------------------------------------------------------------------------------------
+
+LatLon = tuple[
+    Annotated[float, Field(ge=-90, le=90)], Annotated[float, Field(ge=-180, le=360)]
+]
+
+
+class RouteConfig(StrictModel):
+    """A route as great-circle legs through its points, in the ``forward`` direction.
+
+    ``points`` are (latitude, longitude) pairs in degrees north and east. Two points give one
+    great-circle segment (the route study's Table 3); more give waypoints.
+    """
+
+    description: str = ""
+    points: list[LatLon] = Field(min_length=2)
+    forward_name: str = "forward"
+    reverse_name: str = "reverse"
+
+    @field_validator("points")
+    @classmethod
+    def _distinct(cls, pts: list[LatLon]) -> list[LatLon]:
+        for a, b in zip(pts[:-1], pts[1:], strict=True):
+            if a == b:
+                raise ValueError(f"consecutive route points are identical: {a}")
+        return pts
+
+
+class RoutesConfig(StrictModel):
+    """A named set of routes."""
+
+    kind: Literal["routes"] = "routes"
+    routes: dict[str, RouteConfig]
+
+
+# --------------------------------------------------------------------------------------------
+# Study
+# --------------------------------------------------------------------------------------------
+
+Direction = Literal["forward", "reverse"]
+ThrustModel = Literal["quasi-static", "leishman-beddoes"]
+
+
+class RouteLegConfig(StrictModel):
+    """One route of a study and the directions it is sailed in."""
+
+    route: str
+    directions: list[Direction] = Field(["forward", "reverse"], min_length=1)
+
+
+class HindcastConfig(StrictModel):
+    """Where a study finds its metocean fields."""
+
+    files: list[str] = Field(min_length=1, description="Paths or globs of netCDF files")
+    source: Literal["auto", "era5", "era5-cds", "era-interim", "cmems", "synthetic"] = "auto"
+    land_search_radius_km: float = Field(
+        50.0, ge=0, le=500, description="Nearest valid sea point within this radius [km]"
+    )
+
+
+class WindowConfig(StrictModel):
+    """Window of voyage start times (UTC)."""
+
+    start: datetime
+    end: datetime
+
+    @model_validator(mode="after")
+    def _ordered(self) -> WindowConfig:
+        if self.end <= self.start:
+            raise ValueError(f"window end {self.end} is not after start {self.start}")
+        return self
+
+
+class FuelConfig(StrictModel):
+    """Fuel and CO2 from energy at the engine."""
+
+    sfoc_g_per_kwh: float = Field(
+        190.0, gt=100, lt=400, description="Specific fuel oil consumption [g/kWh]"
+    )
+    co2_factor_t_per_t: float = Field(
+        3.206, gt=2.0, lt=4.0, description="CO2 per tonne of fuel (MGO/MDO, IMO MEPC.308(73))"
+    )
+
+
+class StudyConfig(StrictModel):
+    """A route study: which ship sails which routes at which constant brake powers."""
+
+    kind: Literal["study"] = "study"
+    name: str = "study"
+    ship: Path
+    routes_file: Path
+    routes: list[RouteLegConfig] = Field(min_length=1)
+    brake_power_kw: list[Positive] = Field(min_length=1)
+    n_voyages: int = Field(1000, ge=1, le=1_000_000)
+    window: WindowConfig
+    seed: int = Field(20000101, ge=0)
+    thrust_models: list[ThrustModel] = Field(["leishman-beddoes"], min_length=1)
+    zero_thrust_variant: bool = Field(
+        False, description="Also run every cell with the foil thrust set to zero (Table 5)"
+    )
+    retraction_hs_m: float = Field(6.0, gt=0, le=20)
+    abort_hs_m: float = Field(8.0, gt=0, le=20)
+    tp_range_s: tuple[Positive, Positive] = (3.0, 22.0)
+    time_step_min: float = Field(30.0, gt=0, le=360)
+    max_attempts_factor: float = Field(
+        5.0, ge=1, le=100, description="Stop after n_voyages x this many draws in one cell"
+    )
+    histogram_bin_pct: float = Field(2.0, gt=0, le=50)
+    hindcast: HindcastConfig
+    tables: Path | None = Field(None, description="Folder of performance tables; default shipped")
+    fuel: FuelConfig = FuelConfig()
+
+    @model_validator(mode="after")
+    def _limits(self) -> StudyConfig:
+        if self.retraction_hs_m > self.abort_hs_m:
+            raise ValueError(
+                f"retraction_hs_m = {self.retraction_hs_m} m is above abort_hs_m = "
+                f"{self.abort_hs_m} m"
+            )
+        lo, hi = self.tp_range_s
+        if lo >= hi:
+            raise ValueError(f"tp_range_s = [{lo}, {hi}] s is not increasing")
+        return self
+
+
+# --------------------------------------------------------------------------------------------
+# Loading
+# --------------------------------------------------------------------------------------------
+
+M = TypeVar("M", bound=StrictModel)
+
+_KINDS: dict[str, type[StrictModel]] = {
+    "ship": ShipConfig,
+    "routes": RoutesConfig,
+    "study": StudyConfig,
+}
+
+_PATH_FIELDS: dict[type[StrictModel], tuple[tuple[str, ...], ...]] = {
+    ShipConfig: (("hull", "offsets_file"), ("resistance", "table_file"), ("foils", "section")),
+    StudyConfig: (("ship",), ("routes_file",), ("tables",)),
+}
+
+
+def _read_yaml(path: Path) -> dict[str, Any]:
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(f"{path}: config file not found")
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" (line {mark.line + 1})" if mark is not None else ""
+        raise ConfigError(f"{path}: not valid YAML{where}") from exc
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}: expected a mapping of keys at the top level")
+    return data
+
+
+def _format_validation_error(path: Path, exc: ValidationError) -> str:
+    msgs = []
+    for err in exc.errors():
+        loc = ".".join(str(p) for p in err["loc"]) or "(top level)"
+        if err["type"] == "extra_forbidden":
+            msgs.append(f"unknown key '{loc}'")
+        elif err["type"] == "missing":
+            msgs.append(f"missing key '{loc}'")
+        else:
+            msg = err["msg"].removeprefix("Value error, ")
+            value = err.get("input")
+            shown = "" if isinstance(value, dict | list) else f" (got {value!r})"
+            msgs.append(f"'{loc}': {msg}{shown}")
+    more = f" (+{len(msgs) - 1} more)" if len(msgs) > 1 else ""
+    return f"{path}: {msgs[0]}{more}"
+
+
+def _resolve_paths(model: StrictModel, base: Path) -> None:
+    for chain in _PATH_FIELDS.get(type(model), ()):
+        obj: Any = model
+        for name in chain[:-1]:
+            obj = getattr(obj, name, None)
+            if obj is None:
+                break
+        if obj is None:
+            continue
+        value = getattr(obj, chain[-1], None)
+        if value is None:
+            continue
+        if chain[-1] == "section":  # a packaged name, or a path to a CSV
+            if not str(value).lower().endswith(".csv"):
+                continue
+            p = Path(value)
+            setattr(obj, chain[-1], str(p if p.is_absolute() else (base / p).resolve()))
+            continue
+        p = Path(value)
+        if not p.is_absolute():
+            setattr(obj, chain[-1], (base / p).resolve())
+    if isinstance(model, StudyConfig):
+        files = []
+        for f in model.hindcast.files:
+            p = Path(f)
+            files.append(str(p if p.is_absolute() else (base / p)))
+        model.hindcast.files = files
+
+
+def parse_config(data: dict[str, Any], model: type[M], path: Path | str = "<config>") -> M:
+    """Validate a mapping as ``model``; errors become one-line ``ConfigError`` naming ``path``."""
+    path = Path(path)
+    try:
+        cfg = model.model_validate(data)
+    except ValidationError as exc:
+        raise ConfigError(_format_validation_error(path, exc)) from None
+    _resolve_paths(cfg, path.resolve().parent if path.name != "<config>" else Path.cwd())
+    return cfg
+
+
+def config_kind(data: dict[str, Any], path: Path) -> type[StrictModel]:
+    """The config model of a YAML mapping, from its ``kind`` key (or its top-level keys)."""
+    kind = data.get("kind")
+    if kind is None:
+        if "hull" in data:
+            kind = "ship"
+        elif set(data) == {"routes"}:
+            kind = "routes"
+        elif "brake_power_kw" in data:
+            kind = "study"
+    if kind not in _KINDS:
+        valid = ", ".join(sorted(_KINDS))
+        raise ConfigError(f"{path}: cannot tell the config kind; set 'kind' to one of {valid}")
+    return _KINDS[kind]
+
+
+def load_config(path: Path | str, model: type[M] | None = None) -> M:
+    """Load and validate a YAML config; the kind is read from the file unless ``model`` is given."""
+    path = Path(path)
+    data = _read_yaml(path)
+    model = model or config_kind(data, path)
+    return parse_config(data, model, path)
+
+
+def load_ship(path: Path | str) -> ShipConfig:
+    """Load a ship config (``configs/ship/*.yaml``)."""
+    return load_config(path, ShipConfig)
+
+
+def load_routes(path: Path | str) -> RoutesConfig:
+    """Load a routes config (``configs/routes.yaml``)."""
+    return load_config(path, RoutesConfig)
+
+
+def load_study(path: Path | str) -> StudyConfig:
+    """Load a study config and check that the ship and routes it names exist and are valid."""
+    study = load_config(path, StudyConfig)
+    load_ship(study.ship)
+    routes = load_routes(study.routes_file)
+    for leg in study.routes:
+        if leg.route not in routes.routes:
+            valid = ", ".join(sorted(routes.routes))
+            raise ConfigError(
+                f"{path}: unknown route '{leg.route}' (routes in {study.routes_file}: {valid})"
+            )
+    return study
+
+
+def config_hash(cfg: StrictModel) -> str:
+    """A short, stable hash of a resolved config (used to tag tables and outputs)."""
+    text = json.dumps(cfg.model_dump(mode="json"), sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]

@@ -143,6 +143,15 @@ class ResistanceConfig(StrictModel):
     correlation_allowance: bool = Field(
         False, description="Add C_A = (0.35 - 0.002 Lpp) 1e-3 (Lpp < 175 m)"
     )
+    hollenbach_cb: Literal["volume_lpp", "hull"] = Field(
+        "volume_lpp",
+        description="Block coefficient for Hollenbach: displacement_m3/(lpp B T) (his definition, "
+        "'volume_lpp') or hull.cb as stated ('hull')",
+    )
+    clip_ratios: bool = Field(
+        False,
+        description="Clip T/B, B/L, Los/Lwl, Lwl/L, Dp/T to Hollenbach's data range (SINTEF)",
+    )
     table_file: Path | None = Field(
         None,
         description="CSV with speed_kn and resistance_kn (or brake_power_kw) when method=table",
@@ -173,7 +182,8 @@ class WindConfig(StrictModel):
     air_density_kg_m3: float = Field(1.225, gt=1.0, lt=1.4)
     include_own_air_drag: bool = Field(
         True,
-        description="Apply Eq. 3 with the apparent wind, so the ship's own air drag counts in calm air",
+        description="Eq. 3 with the apparent wind: the ship's own air drag counts in calm air; "
+        "false subtracts the calm-air drag (ISO 15016 style, for curves that include it)",
     )
 
 

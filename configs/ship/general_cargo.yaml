@@ -23,9 +23,16 @@ hull:
 above_water:
   front_area_m2: 400
   side_area_m2: 1161
+# Calm water: Hollenbach (1998), single screw, minimum curve, correlation allowance, CB from the
+# displacement on Lpp (0.663; the stated 0.612 refers to a longer length). Gives 688/1232/2178/
+# 3810 kW at 10/12/14/16 kn against the paper's 686/1225/2150/3724 kW. See docs/calm_water.md.
 resistance:
   method: hollenbach
-  hollenbach_curve: mean
+  hollenbach_curve: minimum
+  hollenbach_screws: single
+  hollenbach_cb: volume_lpp
+  correlation_allowance: true
+  clip_ratios: false
 propulsion:
   eta_d: 0.6
   eta_s: 0.97

@@ -1,0 +1,732 @@
+"""Calm-water resistance, brake power and the speed a given brake power buys.
+
+Two ways to obtain the calm-water resistance ``R_T(V)`` of a ship:
+
+* :func:`hollenbach` -- the regression of Hollenbach (1998) over main particulars, with its mean and
+  minimum curves, single- and twin-screw coefficient sets and an optional correlation allowance;
+* :class:`TabulatedResistance` -- a speed-resistance (or speed-power) curve, e.g. from a model test.
+
+:func:`calm_water_resistance` picks one from a :class:`~wavefoil_routes.config.ShipConfig`.
+:func:`brake_power` is Eq. 1 of the route study without foil thrust, and :func:`speed_for_power`
+is its inverse for any resistance function (calm water, or calm water + wind + waves - foil thrust),
+vectorised over any array shape.
+
+Everything here is SI: speeds in m/s, forces in N, powers in W.
+
+References
+----------
+Hollenbach, K.U. (1998). Estimating resistance and propulsion for single-screw and twin-screw
+ships. Ship Technology Research 45(2), 72-76.
+ITTC (1957). Skin friction line, ITTC Recommended Procedure 7.5-02-02-02.
+See docs/calm_water.md for the coefficient provenance and the choice of variant for the case vessel.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Literal, NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from ..constants import KNOT, NU_WATER, RHO_WATER, G
+from ..errors import ConfigError, ModelError, UserInputError
+
+if TYPE_CHECKING:  # pragma: no cover
+    from ..config import ShipConfig
+
+__all__ = [
+    "HollenbachCoefficients",
+    "HOLLENBACH_COEFFICIENTS",
+    "HollenbachComponents",
+    "ittc57_friction",
+    "froude_length",
+    "correlation_allowance_vienna",
+    "hollenbach_components",
+    "hollenbach",
+    "TabulatedResistance",
+    "calm_water_resistance",
+    "hollenbach_block_coefficient",
+    "brake_power",
+    "speed_for_power",
+]
+
+Curve = Literal["mean", "minimum"]
+Screws = Literal["single", "twin"]
+
+
+# --------------------------------------------------------------------------------------------
+# Hollenbach (1998) coefficients
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class HollenbachCoefficients:
+    """One coefficient set of Hollenbach's residual-resistance regression.
+
+    Attributes
+    ----------
+    a : tuple of 10 floats
+        Exponents of T/B, B/L, Los/Lwl, Lwl/L, 1 + (T_A - T_F)/L, D_P/T_A, (1 + N_rudders),
+        (1 + N_brackets), (1 + N_bossings), (1 + N_thrusters). [-]
+    b : 3 x 3 tuple
+        ``b[i][j]`` multiplies CB**i * Fn**j in the standard residual-resistance polynomial. [-]
+    d : tuple of 3 floats or None
+        Critical Froude number Fn_krit = d1 + d2 CB + d3 CB**2; ``None`` = no Fn_krit factor.
+    e : tuple of 2 floats
+        Length factor k_L = e1 * L**e2 (L in metres). [-]
+    """
+
+    a: tuple[float, ...]
+    b: tuple[tuple[float, float, float], ...]
+    d: tuple[float, float, float] | None
+    e: tuple[float, float]
+
+
+_A_SINGLE = (-0.3382, 0.8086, -6.0258, -3.5632, 9.4405, 0.0146, 0.0, 0.0, 0.0, 0.0)
+_B_SINGLE_MEAN = (
+    (-0.57424, 13.3893, 90.5960),
+    (4.6614, -39.721, -351.483),
+    (-1.14215, -12.3296, 459.254),
+)
+_A_TWIN = (-0.2748, 0.5747, -6.7610, -4.3834, 8.8158, -0.1418, -0.1258, 0.0481, 0.1699, 0.0728)
+
+
+def _only_ratio_exponents(a: tuple[float, ...]) -> tuple[float, ...]:
+    """The minimum curves keep the four hull-ratio factors only (a5..a10 = 0)."""
+    return a[:4] + (0.0,) * 6
+
+
+#: Coefficient sets by (screws, curve), design draught. Values cross-checked in
+#: ../shared/reference/hydro/PROVENANCE.md section 2 (several independent transcriptions of
+#: Hollenbach 1998 / Schneekluth & Bertram 1998); the twin-screw minimum set has a single source.
+HOLLENBACH_COEFFICIENTS: dict[tuple[str, str], HollenbachCoefficients] = {
+    ("single", "mean"): HollenbachCoefficients(
+        a=_A_SINGLE, b=_B_SINGLE_MEAN, d=(0.854, -1.228, 0.497), e=(2.1701, -0.1602)
+    ),
+    ("single", "minimum"): HollenbachCoefficients(
+        a=_only_ratio_exponents(_A_SINGLE),
+        b=((-0.91424, 13.3893, 90.5960),) + _B_SINGLE_MEAN[1:],
+        d=None,
+        e=(1.0, 0.0),
+    ),
+    ("twin", "mean"): HollenbachCoefficients(
+        a=_A_TWIN,
+        b=(
+            (-5.34750, 55.6532, -114.905),
+            (19.2714, -192.388, 388.333),
+            (-14.3571, 142.738, -254.762),
+        ),
+        d=(0.897, -1.457, 0.767),
+        e=(1.8319, -0.1237),
+    ),
+    ("twin", "minimum"): HollenbachCoefficients(
+        a=_only_ratio_exponents(_A_TWIN),
+        b=(
+            (3.27279, -44.1138, 171.692),
+            (-11.5012, 166.559, -644.456),
+            (12.4626, -179.505, 680.921),
+        ),
+        d=None,
+        e=(1.0, 0.0),
+    ),
+}
+
+
+# --------------------------------------------------------------------------------------------
+# Building blocks
+# --------------------------------------------------------------------------------------------
+
+
+def ittc57_friction(reynolds: ArrayLike) -> np.ndarray:
+    """ITTC-1957 model-ship correlation line, C_F = 0.075 / (log10 Re - 2)^2.
+
+    Parameters
+    ----------
+    reynolds : array_like
+        Reynolds number V L / nu. [-]
+
+    Returns
+    -------
+    numpy.ndarray
+        Frictional resistance coefficient referred to the wetted surface. [-]
+    """
+    re = np.asarray(reynolds, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return 0.075 / (np.log10(re) - 2.0) ** 2
+
+
+def froude_length(lpp_m: float, los_m: float) -> float:
+    """Hollenbach's Froude length L_fn from Lpp and the length over wetted surface.
+
+    L_fn = Los for Los/L < 1; L + 2/3 (Los - L) for 1 <= Los/L < 1.1; 1.0667 L beyond. [m]
+    """
+    ratio = los_m / lpp_m
+    if ratio < 1.0:
+        return float(los_m)
+    if ratio < 1.1:
+        return float(lpp_m + 2.0 / 3.0 * (los_m - lpp_m))
+    return float(1.0667 * lpp_m)
+
+
+def correlation_allowance_vienna(lpp_m: float) -> float:
+    """Correlation allowance C_A = (0.35 - 0.002 Lpp) 1e-3 for Lpp < 175 m, else 0. [-]
+
+    The formula of the Vienna model basin, as offered with Hollenbach's method by SINTEF's
+    ship_model_lib (see ../shared/reference/hydro/PROVENANCE.md section 1).
+    """
+    return (0.35 - 0.002 * lpp_m) * 1e-3 if lpp_m < 175.0 else 0.0
+
+
+class HollenbachComponents(NamedTuple):
+    """Resistance coefficients of :func:`hollenbach_components`, each referred to S."""
+
+    froude_number: np.ndarray  #: Fn on the Froude length L_fn [-]
+    reynolds_number: np.ndarray  #: Re on Lpp [-]
+    c_f: np.ndarray  #: ITTC-1957 frictional coefficient [-]
+    c_r: np.ndarray  #: residual coefficient C_R B T / (10 S) [-]
+    c_a: float  #: correlation allowance [-]
+    wetted_surface_m2: float  #: S used [m^2]
+    froude_length_m: float  #: L_fn [m]
+
+
+def hollenbach_components(
+    speed_m_s: ArrayLike,
+    *,
+    lpp_m: float,
+    lwl_m: float,
+    beam_m: float,
+    draught_m: float,
+    cb: float,
+    wetted_surface_m2: float,
+    los_m: float | None = None,
+    trim_m: float = 0.0,
+    propeller_diameter_m: float | None = None,
+    n_rudders: int = 1,
+    n_brackets: int = 0,
+    n_bossings: int = 0,
+    n_thrusters: int = 0,
+    curve: Curve = "mean",
+    screws: Screws = "single",
+    correlation_allowance: bool = False,
+    clip_ratios: bool = False,
+    rho: float = RHO_WATER,
+    nu: float = NU_WATER,
+    g: float = G,
+) -> HollenbachComponents:
+    """Coefficients of Hollenbach's method at the given speeds (see :func:`hollenbach`)."""
+    try:
+        coef = HOLLENBACH_COEFFICIENTS[(screws, curve)]
+    except KeyError:
+        raise UserInputError(
+            f"no Hollenbach coefficients for screws={screws!r}, curve={curve!r}; "
+            "screws is 'single' or 'twin', curve is 'mean' or 'minimum'"
+        ) from None
+    for name, value in (
+        ("lpp_m", lpp_m),
+        ("lwl_m", lwl_m),
+        ("beam_m", beam_m),
+        ("draught_m", draught_m),
+        ("cb", cb),
+        ("wetted_surface_m2", wetted_surface_m2),
+    ):
+        if not np.isfinite(value) or value <= 0:
+            raise UserInputError(f"Hollenbach: {name} must be positive (got {value!r})")
+    v = np.asarray(speed_m_s, dtype=float)
+    if np.any(v < 0):
+        raise UserInputError("Hollenbach: speeds must be >= 0 m/s")
+
+    los = lwl_m if los_m is None else los_m
+    lfn = froude_length(lpp_m, los)
+    # Draughts at the perpendiculars from the mean draught and the trim (aft minus fwd).
+    t_aft = draught_m + 0.5 * trim_m
+    t = draught_m
+
+    ratios = {
+        "t_b": t / beam_m,
+        "b_l": beam_m / lpp_m,
+        "los_lwl": los / lwl_m,
+        "lwl_l": lwl_m / lpp_m,
+        "dp_ta": None if propeller_diameter_m is None else propeller_diameter_m / t_aft,
+    }
+    if clip_ratios:  # limits of Hollenbach's data base, as applied by SINTEF's ship_model_lib
+        ratios["t_b"] = min(ratios["t_b"], 1.0 / 1.99)
+        ratios["b_l"] = max(ratios["b_l"], 1.0 / 7.11)
+        ratios["los_lwl"] = min(ratios["los_lwl"], 1.05)
+        ratios["lwl_l"] = min(ratios["lwl_l"], 1.06)
+        if ratios["dp_ta"] is not None:
+            ratios["dp_ta"] = float(np.clip(ratios["dp_ta"], 0.43, 0.84))
+
+    a = coef.a
+    shape = (
+        ratios["t_b"] ** a[0]
+        * ratios["b_l"] ** a[1]
+        * ratios["los_lwl"] ** a[2]
+        * ratios["lwl_l"] ** a[3]
+        * (1.0 + trim_m / lpp_m) ** a[4]
+        # Unknown propeller diameter: the factor is left out (= 1); see docs/calm_water.md.
+        * (1.0 if ratios["dp_ta"] is None else ratios["dp_ta"] ** a[5])
+        * (1.0 + n_rudders) ** a[6]
+        * (1.0 + n_brackets) ** a[7]
+        * (1.0 + n_bossings) ** a[8]
+        * (1.0 + n_thrusters) ** a[9]
+    )
+
+    fn = v / np.sqrt(g * lfn)
+    w = np.array([1.0, cb, cb * cb]) @ np.asarray(coef.b)  # polynomial coefficients in Fn
+    c_r_std = w[0] + w[1] * fn + w[2] * fn * fn
+    if coef.d is not None:
+        fn_krit = coef.d[0] + coef.d[1] * cb + coef.d[2] * cb * cb
+        ratio = fn / fn_krit
+        c_r_fnkrit = np.where(ratio > 1.0, ratio**ratio, 1.0)  # c1 = Fn/Fn_krit
+    else:
+        c_r_fnkrit = 1.0
+    k_l = coef.e[0] * lpp_m ** coef.e[1]
+    # Hollenbach's C_R is referred to B T / 10; refer it to S.
+    c_r = c_r_std * c_r_fnkrit * k_l * shape * (beam_m * t / (10.0 * wetted_surface_m2))
+
+    re = v * lpp_m / nu
+    c_f = np.where(v > 0, ittc57_friction(np.where(v > 0, re, 1e9)), 0.0)
+    c_a = correlation_allowance_vienna(lpp_m) if correlation_allowance else 0.0
+    return HollenbachComponents(
+        froude_number=fn,
+        reynolds_number=re,
+        c_f=c_f,
+        c_r=np.asarray(c_r, dtype=float),
+        c_a=c_a,
+        wetted_surface_m2=float(wetted_surface_m2),
+        froude_length_m=lfn,
+    )
+
+
+def hollenbach(
+    speed_m_s: ArrayLike,
+    *,
+    lpp_m: float,
+    lwl_m: float,
+    beam_m: float,
+    draught_m: float,
+    cb: float,
+    wetted_surface_m2: float,
+    los_m: float | None = None,
+    trim_m: float = 0.0,
+    propeller_diameter_m: float | None = None,
+    n_rudders: int = 1,
+    n_brackets: int = 0,
+    n_bossings: int = 0,
+    n_thrusters: int = 0,
+    curve: Curve = "mean",
+    screws: Screws = "single",
+    correlation_allowance: bool = False,
+    clip_ratios: bool = False,
+    rho: float = RHO_WATER,
+    nu: float = NU_WATER,
+    g: float = G,
+) -> np.ndarray:
+    """Total calm-water resistance by Hollenbach's (1998) regression, design draught.
+
+    Parameters
+    ----------
+    speed_m_s : array_like
+        Ship speed through the water, any shape. [m/s]
+    lpp_m, lwl_m, beam_m, draught_m : float
+        Length between perpendiculars, waterline length, breadth and mean draught. [m]
+    cb : float
+        Block coefficient, used in the C_R polynomial and in Fn_krit. [-]
+    wetted_surface_m2 : float
+        Wetted surface of the hull. [m^2]
+    los_m : float, optional
+        Length over wetted surface (sets the Froude length); default ``lwl_m``. [m]
+    trim_m : float
+        Draught aft minus draught forward. [m]
+    propeller_diameter_m : float, optional
+        Propeller diameter; when unknown the D_P/T_A factor is left out. [m]
+    n_rudders, n_brackets, n_bossings, n_thrusters : int
+        Appendage counts (used by the twin-screw mean curve only). [-]
+    curve : {"mean", "minimum"}
+        Hollenbach's mean curve or his lower-envelope (minimum) curve.
+    screws : {"single", "twin"}
+        Coefficient set.
+    correlation_allowance : bool
+        Add C_A = (0.35 - 0.002 Lpp) 1e-3 (Lpp < 175 m).
+    clip_ratios : bool
+        Clip T/B, B/L, Los/Lwl, Lwl/L, D_P/T_A to the limits of Hollenbach's data (as SINTEF's
+        ship_model_lib does).
+    rho, nu, g : float
+        Water density [kg/m^3], kinematic viscosity [m^2/s], gravity [m/s^2].
+
+    Returns
+    -------
+    numpy.ndarray
+        R_T, same shape as ``speed_m_s``. [N]
+
+    Notes
+    -----
+    R_T = (C_F + C_R + C_A) 1/2 rho V^2 S, with C_F the ITTC-1957 line on Re = V Lpp / nu (no form
+    factor, as in Hollenbach's mean and minimum curves) and
+
+    C_R S / (B T / 10) = C_R,std(CB, Fn) * C_R,Fnkrit * k_L * (T/B)^a1 (B/L)^a2 (Los/Lwl)^a3
+    (Lwl/L)^a4 (1 + trim/L)^a5 (D_P/T_A)^a6 (1+N_rud)^a7 (1+N_brac)^a8 (1+N_boss)^a9 (1+N_thr)^a10,
+
+    C_R,std = sum_ij b_ij CB^i Fn^j, C_R,Fnkrit = max(1, (Fn/Fn_krit)^(Fn/Fn_krit)),
+    Fn_krit = d1 + d2 CB + d3 CB^2, k_L = e1 L^e2, Fn = V / sqrt(g L_fn). The minimum curves keep
+    only the four hull-ratio factors (k_L = 1, no Fn_krit factor).
+    """
+    comp = hollenbach_components(
+        speed_m_s,
+        lpp_m=lpp_m,
+        lwl_m=lwl_m,
+        beam_m=beam_m,
+        draught_m=draught_m,
+        cb=cb,
+        wetted_surface_m2=wetted_surface_m2,
+        los_m=los_m,
+        trim_m=trim_m,
+        propeller_diameter_m=propeller_diameter_m,
+        n_rudders=n_rudders,
+        n_brackets=n_brackets,
+        n_bossings=n_bossings,
+        n_thrusters=n_thrusters,
+        curve=curve,
+        screws=screws,
+        correlation_allowance=correlation_allowance,
+        clip_ratios=clip_ratios,
+        rho=rho,
+        nu=nu,
+        g=g,
+    )
+    v = np.asarray(speed_m_s, dtype=float)
+    c_t = comp.c_f + comp.c_r + comp.c_a
+    return c_t * 0.5 * rho * v * v * comp.wetted_surface_m2
+
+
+# --------------------------------------------------------------------------------------------
+# Tabulated curve
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class TabulatedResistance:
+    """Calm-water resistance from a tabulated speed-resistance curve (e.g. a model test).
+
+    Between the tabulated speeds the curve is interpolated with a monotone cubic (PCHIP) in
+    R/V^2 against V, which is exact for a purely quadratic resistance. Below the first speed
+    R/V^2 is held at its first value (R -> 0 as V -> 0). Above the last speed the curve is not
+    extrapolated: a :class:`~wavefoil_routes.errors.ModelError` names the table's range.
+
+    Attributes
+    ----------
+    speed_m_s : numpy.ndarray
+        Tabulated speeds, strictly increasing, > 0. [m/s]
+    resistance_n : numpy.ndarray
+        Resistance at those speeds, > 0. [N]
+    source : str
+        Where the table came from (a file name).
+    """
+
+    speed_m_s: np.ndarray
+    resistance_n: np.ndarray
+    source: str = "<table>"
+
+    def __post_init__(self) -> None:
+        v = np.asarray(self.speed_m_s, dtype=float)
+        r = np.asarray(self.resistance_n, dtype=float)
+        if v.ndim != 1 or v.shape != r.shape or v.size < 2:
+            raise UserInputError(f"{self.source}: need at least two (speed, resistance) rows")
+        if not (np.all(np.isfinite(v)) and np.all(np.isfinite(r))):
+            raise UserInputError(f"{self.source}: speeds and resistances must be finite numbers")
+        if np.any(v <= 0) or np.any(np.diff(v) <= 0):
+            raise UserInputError(f"{self.source}: speed_kn must be positive and increasing")
+        if np.any(r <= 0):
+            raise UserInputError(f"{self.source}: resistance must be positive at every speed")
+        object.__setattr__(self, "speed_m_s", v)
+        object.__setattr__(self, "resistance_n", r)
+
+    @property
+    def v_max_m_s(self) -> float:
+        """Highest tabulated speed. [m/s]"""
+        return float(self.speed_m_s[-1])
+
+    @classmethod
+    def from_csv(
+        cls, path: Path | str, eta_d: float | None = None, eta_s: float | None = None
+    ) -> TabulatedResistance:
+        """Read a CSV with ``speed_kn`` and ``resistance_kn`` (or ``brake_power_kw``) columns.
+
+        A brake-power curve is turned into resistance with R = P_B eta_D eta_S / V, so ``eta_d``
+        and ``eta_s`` are then required. Lines starting with ``#`` are comments.
+        """
+        import pandas as pd
+
+        path = Path(path)
+        if not path.is_file():
+            raise ConfigError(f"{path}: resistance table not found")
+        try:
+            df = pd.read_csv(path, comment="#", skipinitialspace=True)
+        except Exception as exc:  # pandas raises several types on malformed files
+            raise ConfigError(f"{path}: not a readable CSV ({exc.__class__.__name__})") from None
+        df.columns = [str(c).strip() for c in df.columns]
+        if "speed_kn" not in df:
+            raise ConfigError(f"{path}: missing column 'speed_kn' (columns: {list(df.columns)})")
+        v = pd.to_numeric(df["speed_kn"], errors="coerce").to_numpy() * KNOT
+        if "resistance_kn" in df:
+            r = pd.to_numeric(df["resistance_kn"], errors="coerce").to_numpy() * 1e3
+        elif "brake_power_kw" in df:
+            if eta_d is None or eta_s is None:
+                raise ConfigError(f"{path}: a brake_power_kw curve needs eta_d and eta_s")
+            p = pd.to_numeric(df["brake_power_kw"], errors="coerce").to_numpy() * 1e3
+            r = p * eta_d * eta_s / v
+        else:
+            raise ConfigError(
+                f"{path}: needs a 'resistance_kn' or 'brake_power_kw' column "
+                f"(columns: {list(df.columns)})"
+            )
+        return cls(v, r, source=str(path))
+
+    def __call__(self, speed_m_s: ArrayLike) -> np.ndarray:
+        """Resistance at the given speeds, same shape. [N]"""
+        from scipy.interpolate import PchipInterpolator
+
+        v = np.asarray(speed_m_s, dtype=float)
+        if np.any(v < 0):
+            raise UserInputError(f"{self.source}: speeds must be >= 0 m/s")
+        if np.any(v > self.v_max_m_s * (1 + 1e-12)):
+            raise ModelError(
+                f"{self.source}: speed {np.max(v) / KNOT:.3f} kn is above the table's last speed "
+                f"{self.v_max_m_s / KNOT:.3f} kn; extend the table"
+            )
+        coef = self.resistance_n / self.speed_m_s**2
+        interp = PchipInterpolator(self.speed_m_s, coef, extrapolate=False)
+        c = interp(np.clip(v, self.speed_m_s[0], self.v_max_m_s))
+        return np.asarray(c * v * v, dtype=float)
+
+
+# --------------------------------------------------------------------------------------------
+# From a ship config
+# --------------------------------------------------------------------------------------------
+
+
+def hollenbach_block_coefficient(ship: ShipConfig) -> float:
+    """The block coefficient Hollenbach's method is given for a ship. [-]
+
+    Hollenbach's CB is referred to Lpp, B and T. With ``resistance.hollenbach_cb = "volume_lpp"``
+    (the default) it is computed from the displacement, CB = volume / (Lpp B T), so that it is
+    consistent with the other inputs whatever length the stated ``hull.cb`` refers to; with
+    ``"hull"`` the stated ``hull.cb`` is used as it is.
+    """
+    hull = ship.hull
+    if ship.resistance.hollenbach_cb == "hull":
+        return float(hull.cb)
+    cb = hull.displacement_m3 / (hull.lpp_m * hull.beam_m * hull.draught_m)
+    if not 0.3 < cb < 1.0:
+        raise ConfigError(
+            f"ship '{ship.name}': displacement_m3 / (lpp_m beam_m draught_m) = {cb:.3f} is not a "
+            "block coefficient; check hull.displacement_m3 or set resistance.hollenbach_cb: hull"
+        )
+    return float(cb)
+
+
+def _hollenbach_kwargs(ship: ShipConfig) -> dict:
+    hull, res = ship.hull, ship.resistance
+    if hull.wetted_surface_m2 is None:
+        raise ConfigError(
+            f"ship '{ship.name}': hull.wetted_surface_m2 is needed by the Hollenbach method"
+        )
+    return dict(
+        lpp_m=hull.lpp_m,
+        lwl_m=hull.lwl_m,
+        beam_m=hull.beam_m,
+        draught_m=hull.draught_m,
+        cb=hollenbach_block_coefficient(ship),
+        wetted_surface_m2=hull.wetted_surface_m2,
+        los_m=hull.los,
+        trim_m=hull.trim_m,
+        propeller_diameter_m=hull.propeller_diameter_m,
+        n_rudders=hull.n_rudders,
+        n_brackets=hull.n_brackets,
+        n_bossings=hull.n_bossings,
+        n_thrusters=hull.n_thrusters,
+        curve=res.hollenbach_curve,
+        screws=res.hollenbach_screws or hull.screws,
+        correlation_allowance=res.correlation_allowance,
+        clip_ratios=res.clip_ratios,
+    )
+
+
+def calm_water_resistance(ship: ShipConfig, speed_m_s: ArrayLike) -> np.ndarray:
+    """Total calm-water resistance R_T of a ship (no wind, no waves, foils retracted).
+
+    Parameters
+    ----------
+    ship : ShipConfig
+        The ship; ``ship.resistance.method`` selects Hollenbach or the tabulated curve.
+    speed_m_s : array_like
+        Speed through the water, any shape. [m/s]
+
+    Returns
+    -------
+    numpy.ndarray
+        R_T, same shape as ``speed_m_s``. [N]
+    """
+    method = ship.resistance.method
+    if method == "hollenbach":
+        return hollenbach(speed_m_s, **_hollenbach_kwargs(ship))
+    if method == "table":
+        return _table_for(ship)(speed_m_s)
+    raise UserInputError(f"ship '{ship.name}': unknown resistance.method {method!r}")
+
+
+_TABLE_CACHE: dict[tuple[str, float, float, float], TabulatedResistance] = {}
+
+
+def _table_for(ship: ShipConfig) -> TabulatedResistance:
+    path = Path(ship.resistance.table_file)
+    mtime = path.stat().st_mtime if path.is_file() else -1.0
+    key = (str(path), mtime, ship.propulsion.eta_d, ship.propulsion.eta_s)
+    if key not in _TABLE_CACHE:
+        _TABLE_CACHE[key] = TabulatedResistance.from_csv(
+            path, eta_d=ship.propulsion.eta_d, eta_s=ship.propulsion.eta_s
+        )
+    return _TABLE_CACHE[key]
+
+
+# --------------------------------------------------------------------------------------------
+# Power and its inverse
+# --------------------------------------------------------------------------------------------
+
+
+def brake_power(
+    resistance_n: ArrayLike, speed_m_s: ArrayLike, eta_d: ArrayLike, eta_s: ArrayLike
+) -> np.ndarray:
+    """Brake power P_B = R V / (eta_D eta_S) (Eq. 1 of the route study, thrust folded into R).
+
+    Parameters
+    ----------
+    resistance_n : array_like
+        Resistance to overcome (calm water + added - foil thrust). [N]
+    speed_m_s : array_like
+        Ship speed. [m/s]
+    eta_d, eta_s : array_like
+        Propulsive and transmission efficiency. [-]
+
+    Returns
+    -------
+    numpy.ndarray
+        Brake power, broadcast shape of the inputs. [W]
+    """
+    return (
+        np.asarray(resistance_n, dtype=float)
+        * np.asarray(speed_m_s, dtype=float)
+        / (np.asarray(eta_d, dtype=float) * np.asarray(eta_s, dtype=float))
+    )
+
+
+def speed_for_power(
+    brake_power_w: ArrayLike,
+    resistance_fn: Callable[[np.ndarray], np.ndarray],
+    eta_d: ArrayLike,
+    eta_s: ArrayLike,
+    v_max_m_s: float = 15.0,
+    *,
+    xtol_m_s: float = 1e-7,
+    max_iter: int = 100,
+) -> np.ndarray:
+    """Speed at which a brake power balances a resistance: solve R(V) V / (eta_D eta_S) = P_B.
+
+    Vectorised bracketing root finder (regula falsi with the Illinois modification, which
+    converges superlinearly and never leaves the bracket [0, ``v_max_m_s``]).
+
+    Parameters
+    ----------
+    brake_power_w : array_like
+        Brake power, any shape. [W]
+    resistance_fn : callable
+        ``resistance_fn(v)`` takes an array of speeds of the broadcast shape of the inputs and
+        returns the resistance at each element, same shape. [m/s] -> [N]. It may include wind,
+        waves and foil thrust for each element (voyage step).
+    eta_d, eta_s : array_like
+        Propulsive and transmission efficiency, broadcastable against ``brake_power_w``. [-]
+    v_max_m_s : float
+        Upper end of the search bracket. [m/s]
+    xtol_m_s : float
+        Absolute tolerance on the speed. [m/s]
+    max_iter : int
+        Iteration limit; a :class:`~wavefoil_routes.errors.ModelError` if it is reached.
+
+    Returns
+    -------
+    numpy.ndarray
+        Speed, broadcast shape of ``brake_power_w``, ``eta_d``, ``eta_s``. [m/s]
+        0 where the power is 0; NaN where even ``v_max_m_s`` needs less power than given, or
+        where ``resistance_fn`` returned NaN.
+
+    Notes
+    -----
+    P_B(V) = R(V) V / (eta_D eta_S) is increasing wherever R is positive and increasing in V,
+    which holds for calm water plus head or following wind (the apparent wind speed term grows
+    with V). Where a following wind makes R negative at low speed, P_B(V) < 0 there and the single
+    crossing of a positive target lies where R > 0; the bracket [0, v_max] still contains it.
+    """
+    p = np.asarray(brake_power_w, dtype=float)
+    ed = np.asarray(eta_d, dtype=float)
+    es = np.asarray(eta_s, dtype=float)
+    p, ed, es = np.broadcast_arrays(p, ed, es)
+    if np.any(p < 0):
+        raise UserInputError("speed_for_power: brake power must be >= 0 W")
+    if not v_max_m_s > 0:
+        raise UserInputError(f"speed_for_power: v_max_m_s must be > 0 (got {v_max_m_s})")
+    shape = p.shape
+
+    def f(v: np.ndarray) -> np.ndarray:
+        r = np.asarray(resistance_fn(v), dtype=float)
+        if r.shape != shape:
+            r = np.broadcast_to(r, shape)
+        return r * v / (ed * es) - p
+
+    lo = np.zeros(shape)
+    hi = np.full(shape, float(v_max_m_s))
+    f_lo = -p.copy()  # P_B(0) = 0
+    f_hi = f(hi)
+
+    out = np.full(shape, np.nan)
+    out[p == 0] = 0.0
+    active = (p > 0) & (f_hi >= 0) & np.isfinite(f_hi)
+    out[active & (f_hi == 0)] = v_max_m_s
+    active &= f_hi != 0
+
+    side = np.zeros(shape, dtype=np.int8)  # which end was kept last (Illinois halving)
+    for _ in range(max_iter):
+        if not active.any():
+            break
+        width = hi - lo
+        x = hi - f_hi * width / (f_hi - f_lo)
+        # Fall back to bisection where the secant step is not strictly inside the bracket.
+        bad = ~np.isfinite(x) | (x <= lo) | (x >= hi)
+        x = np.where(bad, 0.5 * (lo + hi), x)
+        x = np.where(active, x, 0.5 * (lo + hi))
+        fx = f(x)
+        nan = active & ~np.isfinite(fx)
+        if nan.any():
+            out[nan] = np.nan
+            active &= ~nan
+        pos = active & (fx > 0)
+        neg = active & (fx <= 0)
+        # Root in [lo, x]: move hi; if hi was kept twice, halve f_lo (Illinois).
+        hi = np.where(pos, x, hi)
+        f_hi = np.where(pos, fx, f_hi)
+        f_lo = np.where(pos & (side == 1), 0.5 * f_lo, f_lo)
+        lo = np.where(neg, x, lo)
+        f_lo = np.where(neg, fx, f_lo)
+        f_hi = np.where(neg & (side == -1), 0.5 * f_hi, f_hi)
+        side = np.where(pos, 1, np.where(neg, -1, side)).astype(np.int8)
+        done = active & ((hi - lo) <= xtol_m_s) | (active & (fx == 0))
+        out[done] = np.where(fx[done] == 0, x[done], 0.5 * (lo[done] + hi[done]))
+        active &= ~done
+    if active.any():
+        raise ModelError(
+            f"speed_for_power: no convergence in {max_iter} iterations for "
+            f"{int(active.sum())} of {active.size} elements"
+        )
+    return out

@@ -54,7 +54,10 @@ def main(argv: list[str] | None = None) -> int:
     except Exception as exc:  # click's usage errors and anything unexpected
         import click
 
-        if isinstance(exc, click.exceptions.ClickException):
+        # typer >= 0.16 vendors click: its usage errors are not click.ClickException instances.
+        if isinstance(exc, click.exceptions.ClickException) or (
+            hasattr(exc, "show") and isinstance(getattr(exc, "exit_code", None), int)
+        ):
             exc.show()
             return exc.exit_code
         raise

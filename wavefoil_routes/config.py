@@ -44,6 +44,7 @@ __all__ = [
     "RouteLegConfig",
     "HindcastConfig",
     "StudyConfig",
+    "TablesConfig",
     "load_config",
     "load_ship",
     "load_routes",
@@ -369,6 +370,63 @@ class StudyConfig(StrictModel):
         if lo >= hi:
             raise ValueError(f"tp_range_s = [{lo}, {hi}] s is not increasing")
         return self
+
+
+# --------------------------------------------------------------------------------------------
+# Performance tables (issue 5; owned by wavefoil_routes.tables)
+# --------------------------------------------------------------------------------------------
+
+
+def _grid(lo: float, hi: float, step: float) -> list[float]:
+    n = int(round((hi - lo) / step))
+    return [float(round(lo + i * step, 6)) for i in range(n + 1)]
+
+
+class TablesConfig(StrictModel):
+    """Grid and numerical settings of the performance tables (docs/tables.md).
+
+    The grids are the table nodes; the realisation settings decide how converged each node's
+    mean thrust is. Hs = 0 is a node so that calm and near-calm seas interpolate.
+    """
+
+    hs_m: list[Annotated[float, Field(ge=0, le=20)]] = Field(
+        default_factory=lambda: _grid(0, 8, 0.5)
+    )
+    tp_s: list[Annotated[float, Field(gt=1, le=40)]] = Field(
+        default_factory=lambda: _grid(3, 22, 1)
+    )
+    heading_deg: list[Annotated[float, Field(ge=0, le=180)]] = Field(
+        default_factory=lambda: _grid(0, 180, 45)
+    )
+    speed_kn: list[Annotated[float, Field(ge=0, le=40)]] = Field(
+        default_factory=lambda: _grid(0, 18, 3)
+    )
+    seed: int = Field(20000101, ge=0, description="Base seed of the wave realisations")
+    n_components: int = Field(100, ge=8, le=2000, description="Wave components per sea state")
+    omega_lo_frac: float = Field(0.5, gt=0, lt=1, description="Lowest component / peak freq.")
+    omega_hi_frac: float = Field(5.0, gt=1, le=20, description="Highest component / peak freq.")
+    record_s: float = Field(1800.0, ge=60, le=36000, description="Record length per sea state [s]")
+    max_step_s: float = Field(0.1, gt=0, le=1.0, description="Largest time step [s]")
+    max_semichords_per_step: float = Field(
+        0.4, gt=0, le=2.0, description="Largest step in semichord time 2 U dt / c [-]"
+    )
+    steps_per_encounter_period: int = Field(
+        16, ge=6, le=200, description="Steps per period of the highest encounter frequency"
+    )
+    spreading_s: float | None = Field(
+        None, gt=0, le=50, description="cos-2s spreading exponent; None = long-crested"
+    )
+    emergence_depth_m: float = Field(
+        0.0, ge=-2, le=2, description="A section is out of water when its submergence < this [m]"
+    )
+    n_omega_hydro: int = Field(240, ge=40, le=4000, description="Frequencies for RAOs and QTF")
+
+    @field_validator("hs_m", "tp_s", "heading_deg", "speed_kn")
+    @classmethod
+    def _increasing(cls, v: list[float]) -> list[float]:
+        if len(v) < 2 or any(b <= a for a, b in zip(v[:-1], v[1:], strict=True)):
+            raise ValueError("grid must have at least two strictly increasing values")
+        return v
 
 
 # --------------------------------------------------------------------------------------------

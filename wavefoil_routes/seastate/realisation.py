@@ -46,7 +46,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..constants import G, KNOT
+from ..constants import KNOT, G
 from ..errors import UserInputError
 from .spectrum import spreading_function
 

@@ -1,0 +1,110 @@
+"""Multilinear look-up on performance tables (synthetic tables built inside the test).
+
+References: multilinear interpolation reproduces any function that is linear in each coordinate
+exactly (a property of the method), and is exact at the nodes; Hs^2 scaling of the added
+resistance (linear superposition, Eq. 4 of the route study).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from wavefoil_routes.constants import KNOT
+from wavefoil_routes.errors import UserInputError
+from wavefoil_routes.tables.lookup import PerformanceTables, fold_heading
+from wavefoil_routes.tables.store import write_atomic
+
+HS = np.array([0.0, 0.5, 1.0, 2.0, 4.0])
+TP = np.array([3.0, 5.0, 9.0, 22.0])
+HEAD = np.array([0.0, 45.0, 90.0, 135.0, 180.0])
+SPD = np.array([0.0, 3.0, 9.0, 18.0])
+
+
+def _f(hs, tp, hd, v):
+    """Bilinear-in-every-axis test function (multilinear interpolation is exact for it)."""
+    return (1 + 2 * hs) * (3 - 0.1 * tp) * (2 + np.radians(hd)) * (1 + 0.5 * v)
+
+
+def _table():
+    H, T, B, V = np.meshgrid(HS, TP, HEAD, SPD, indexing="ij")
+    thrust = np.stack([_f(H, T, B, V), 2 * _f(H, T, B, V)])
+    dims4 = ("hs_m", "tp_s", "heading_deg", "speed_kn")
+    dims3 = dims4[1:]
+    T3, B3, V3 = np.meshgrid(TP, HEAD, SPD, indexing="ij")
+    return xr.Dataset(
+        {
+            "foil_thrust_n": (("thrust_model",) + dims4, thrust),
+            "emerged_time_frac": (dims4, np.clip(H / 4, 0, 1) * np.ones_like(T)),
+            "added_resistance_per_hs2": (dims3, T3 + B3 + V3),
+            "added_resistance_foils_per_hs2": (dims3, 0.5 * (T3 + B3 + V3)),
+        },
+        coords={
+            "thrust_model": ["quasi-static", "leishman-beddoes"],
+            "hs_m": HS,
+            "tp_s": TP,
+            "heading_deg": HEAD,
+            "speed_kn": SPD,
+        },
+    )
+
+
+def test_exact_at_nodes_and_for_multilinear_functions():
+    tab = PerformanceTables(_table())
+    rng = np.random.default_rng(0)
+    hs, tp = rng.uniform(0, 4, 50), rng.uniform(3, 22, 50)
+    hd, v = rng.uniform(0, 180, 50), rng.uniform(0, 18, 50)
+    out = tab.lookup(hs, tp, np.radians(hd), v * KNOT, "quasi-static")
+    np.testing.assert_allclose(out["foil_thrust_n"], _f(hs, tp, hd, v), rtol=1e-12)
+    lb = tab.lookup(hs, tp, np.radians(hd), v * KNOT, "leishman-beddoes")
+    np.testing.assert_allclose(lb["foil_thrust_n"], 2 * _f(hs, tp, hd, v), rtol=1e-12)
+    np.testing.assert_allclose(out["added_resistance_n"], hs**2 * (tp + hd + v), rtol=1e-12)
+    np.testing.assert_allclose(out["added_resistance_foils_n"], hs**2 * 0.5 * (tp + hd + v))
+    node = tab.lookup(2.0, 9.0, np.pi, 18 * KNOT)
+    assert float(node["foil_thrust_n"]) == 2 * _f(2.0, 9.0, 180.0, 18.0)
+
+
+def test_monotone_between_nodes():
+    """Between two nodes the value moves monotonically from one node value to the other."""
+    ds = _table()
+    ds["foil_thrust_n"][:] = np.random.default_rng(1).normal(size=ds["foil_thrust_n"].shape)
+    tab = PerformanceTables(ds)
+    hs = np.linspace(1.0, 2.0, 101)
+    y = tab.lookup(hs, 5.0, np.radians(45.0), 3 * KNOT, "quasi-static")["foil_thrust_n"]
+    d = np.diff(y)
+    assert np.all(d >= -1e-12) or np.all(d <= 1e-12)
+
+
+def test_heading_folding_and_broadcasting():
+    """Port = starboard: -135 deg and 225 deg look up as 135 deg; shapes broadcast."""
+    tab = PerformanceTables(_table())
+    a = tab.lookup(1.0, 9.0, np.radians([135.0, -135.0, 225.0]), 3.0)
+    assert np.ptp(a["foil_thrust_n"]) < 1e-12
+    b = tab.lookup(np.ones((2, 3)), 9.0, 0.0, np.full((1, 3), 3.0))
+    assert b["foil_thrust_n"].shape == (2, 3) and b["emerged_time_frac"].shape == (2, 3)
+    folded = fold_heading([0, np.pi, 3 * np.pi / 2, -0.5])
+    np.testing.assert_allclose(folded, [0, np.pi, np.pi / 2, 0.5])
+
+
+def test_clear_errors_outside_grid():
+    tab = PerformanceTables(_table())
+    with pytest.raises(UserInputError, match="hs_m = 5 m is outside"):
+        tab.lookup(5.0, 9.0, 0.0, 1.0)
+    with pytest.raises(UserInputError, match="tp_s"):
+        tab.lookup(1.0, 2.0, 0.0, 1.0)
+    with pytest.raises(UserInputError, match="speed_m_s"):
+        tab.lookup(1.0, 9.0, 0.0, 19 * KNOT)
+    with pytest.raises(UserInputError, match="NaN"):
+        tab.lookup(np.nan, 9.0, 0.0, 1.0)
+    with pytest.raises(UserInputError, match="thrust_model"):
+        tab.lookup(1.0, 9.0, 0.0, 1.0, "vortex")
+
+
+def test_file_round_trip(tmp_path):
+    p = write_atomic(_table(), tmp_path / "t.nc")
+    tab = PerformanceTables.from_file(p)
+    assert float(tab.lookup(0.5, 3.0, 0.0, 0.0)["foil_thrust_n"]) == pytest.approx(
+        _f(0.5, 3.0, 0.0, 0.0) * 2
+    )
+    assert not list(tmp_path.glob("*.tmp"))

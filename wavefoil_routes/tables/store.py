@@ -1,0 +1,116 @@
+"""Performance-table files: netCDF layout, provenance, atomic writes, finding the right file.
+
+Layout of a table file (CF-style attributes on every variable)::
+
+    dims    thrust_model (2), hs_m, tp_s, heading_deg, speed_kn
+    foil_thrust_n                    (thrust_model, hs_m, tp_s, heading_deg, speed_kn)  [N]
+    emerged_time_frac                (hs_m, tp_s, heading_deg, speed_kn)                [1]
+    aoa_mean_rad, aoa_std_rad, aoa_abs_max_rad                                         [rad]
+    heave_std_m [m], pitch_std_rad [rad]   (ship with foils, in the realisation)
+    added_resistance_per_hs2         (tp_s, heading_deg, speed_kn)   [N m-2]  without foils
+    added_resistance_foils_per_hs2   (tp_s, heading_deg, speed_kn)   [N m-2]  with foils
+
+Global attributes: ``ship_name``, ``ship_config_hash`` (:func:`wavefoil_routes.config.config_hash`),
+``tables_key`` (hash of the ship's physical config and the table settings: the file is rebuilt
+when, and only when, it changes), ``package_version``, ``seed``, ``settings_json`` (the whole
+:class:`~wavefoil_routes.config.TablesConfig`), ``created_utc``, ``conventions``.
+
+File name: ``<ship name>_<tables_key>.nc``. The package ships the tables of the case vessel in
+``wavefoil_routes/data/tables/``.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import tempfile
+from pathlib import Path
+
+import xarray as xr
+
+from ..config import ShipConfig, TablesConfig, config_hash
+from ..errors import ConfigError
+
+__all__ = [
+    "SHIPPED_TABLES_DIR",
+    "CONVENTIONS",
+    "tables_key",
+    "table_path",
+    "find_tables",
+    "write_atomic",
+]
+
+SHIPPED_TABLES_DIR = Path(__file__).resolve().parents[1] / "data" / "tables"
+
+CONVENTIONS = (
+    "heading_deg: relative wave heading, 0 following, 90 beam, 180 head seas (port = starboard); "
+    "foil_thrust_n: time-mean chordwise force of both foils along the ship's x axis, positive "
+    "forward; added resistance = value per Hs^2 times Hs^2 (Eq. 4 of the route study, "
+    "Pierson-Moskowitz, long-crested unless settings_json.spreading_s is set)"
+)
+
+#: Ship-config keys that do not change the physics (excluded from the table key).
+_NON_PHYSICS = ("description", "source")
+
+
+def tables_key(ship: ShipConfig, settings: TablesConfig | None = None) -> str:
+    """Hash of the ship's physical config and the table settings (16 hex digits)."""
+    settings = settings or TablesConfig()
+    ship_d = ship.model_dump(mode="json", exclude=set(_NON_PHYSICS))
+    text = json.dumps({"ship": ship_d, "tables": settings.model_dump(mode="json")}, sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def table_path(ship: ShipConfig, directory: Path | str, settings: TablesConfig | None = None):
+    """Where the table file of ``ship`` lives in ``directory``."""
+    return Path(directory) / f"{ship.name}_{tables_key(ship, settings)}.nc"
+
+
+def find_tables(
+    ship: ShipConfig, directory: Path | str | None = None, settings: TablesConfig | None = None
+) -> Path:
+    """The table file built for this ship config (and settings), or a clear ``ConfigError``.
+
+    Parameters
+    ----------
+    ship
+        Ship config.
+    directory
+        Folder to look in; default the package's shipped tables.
+    settings
+        Table settings; default :class:`~wavefoil_routes.config.TablesConfig()`.
+    """
+    directory = Path(directory) if directory is not None else SHIPPED_TABLES_DIR
+    path = table_path(ship, directory, settings)
+    if path.is_file():
+        return path
+    others = sorted(p.name for p in directory.glob(f"{ship.name}_*.nc"))
+    hint = f" (found {', '.join(others)}, built for another config)" if others else ""
+    raise ConfigError(
+        f"no performance tables for ship '{ship.name}' (config key {tables_key(ship, settings)}) "
+        f"in {directory}{hint}; run: wavefoil-routes tables build SHIP.yaml --out {directory}"
+    )
+
+
+def write_atomic(ds: xr.Dataset, path: Path | str) -> Path:
+    """Write a Dataset to netCDF through a temporary file in the same folder, then rename."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".nc.tmp", dir=path.parent)
+    os.close(fd)
+    try:
+        encoding = {
+            v: {"zlib": True, "complevel": 4} for v in ds.data_vars if ds[v].dtype.kind in "fiu"
+        }
+        ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding)
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+    return path
+
+
+def ship_hash(ship: ShipConfig) -> str:
+    """The ship config hash recorded as provenance."""
+    return config_hash(ship)

@@ -6,6 +6,7 @@ from enum import Enum
 
 import pandas as pd
 import typer
+from typer.core import TyperCommand
 
 
 class TableFormat(str, Enum):
@@ -22,3 +23,70 @@ def emit(df: pd.DataFrame, fmt: TableFormat | str = TableFormat.table, float_for
         typer.echo(df.to_csv(index=False, float_format=float_format), nl=False)
     else:
         typer.echo(df.to_string(index=False))
+
+
+# --------------------------------------------------------------------------------------------
+# Options that take several numbers after one flag: --speed-kn 10 12 14 16
+# --------------------------------------------------------------------------------------------
+
+
+def _is_number(token: str) -> bool:
+    try:
+        float(token)
+    except ValueError:
+        return False
+    return True
+
+
+def expand_multi_values(args: list[str], options: set[str]) -> list[str]:
+    """Rewrite ``--opt 1 2 3`` as ``--opt 1 --opt 2 --opt 3`` for the given option names.
+
+    Only tokens that parse as numbers are taken as further values (negative numbers included),
+    so a positional argument or another option after the values ends the list. ``--opt=1 2``
+    works too. Tokens after ``--`` are left alone.
+    """
+    out: list[str] = []
+    i = 0
+    n = len(args)
+    while i < n:
+        tok = args[i]
+        if tok == "--":
+            out.extend(args[i:])
+            break
+        name, eq, value = tok.partition("=")
+        if name in options:
+            if eq:
+                out += [name, value]
+                i += 1
+            elif i + 1 < n:
+                out += [name, args[i + 1]]
+                i += 2
+            else:  # let the parser report the missing value
+                out.append(tok)
+                i += 1
+            while i < n and _is_number(args[i]):
+                out += [name, args[i]]
+                i += 1
+            continue
+        out.append(tok)
+        i += 1
+    return out
+
+
+class MultiValueCommand(TyperCommand):
+    """A Typer command whose repeatable numeric options take several values after one flag.
+
+    Use ``@app.command(cls=MultiValueCommand)`` and declare the option as ``list[float]``
+    (``typer.Option(None, "--speed-kn")``): ``--speed-kn 10 12 14 16`` and the repeated form
+    ``--speed-kn 10 --speed-kn 12`` then both give ``[10.0, 12.0, ...]``.
+    """
+
+    def _multi_value_options(self) -> set[str]:
+        names: set[str] = set()
+        for p in self.params:
+            if getattr(p, "multiple", False) and getattr(p, "opts", None):
+                names.update(o for o in p.opts if o.startswith("--"))
+        return names
+
+    def parse_args(self, ctx, args: list[str]) -> list[str]:  # noqa: D102
+        return super().parse_args(ctx, expand_multi_values(list(args), self._multi_value_options()))

@@ -1,0 +1,667 @@
+"""Voyage simulation: two identical ships sail a route side by side, one with wavefoils.
+
+This is sections 4.1 and 5 of the route study (Boeckmann, Steen & Myrhaug) as a vectorised
+marching scheme. Many voyages of one *unit* (a route, a direction and a constant brake power of
+the ship without foils) are marched together, one array element per voyage:
+
+1. at the start of each time step every voyage reads the sea state and wind at its position and
+   time (``sample``);
+2. a voyage that meets ``Hs > abort_hs_m`` or ``Tp`` outside ``tp_range_s`` is aborted there;
+3. the ship without foils keeps its brake power ``P_B`` constant, so its speed ``V`` solves
+   (Eqs. 1-2 of the route study, no foils)
+
+   .. math:: P_B \\eta_D \\eta_S = (R_T(V) + \\Delta R_{wind}(V) + \\Delta R_{wave}(V)) V;
+
+4. the ship with foils sails at the same ``V`` and needs
+
+   .. math:: P_f = \\max(0, R_T + \\Delta R_{wind} + \\Delta R_{wave,foils} - T_{foils})
+             V / (\\eta_D \\eta_S),
+
+   unless its foils are retracted (``Hs > retraction_hs_m``, or deploying them would not lower
+   the power, i.e. ``P_f >= P_B``), in which case it is the ship without foils and needs ``P_B``;
+5. both ships advance ``V dt``; the last step is shortened so that each voyage ends exactly at
+   the end of the route.
+
+An aborted voyage is replaced by a new draw of the start time. Each voyage *slot* ``i`` of a unit
+draws its start times from its own random stream, keyed by ``(seed, route, direction, i,
+attempt)`` (:func:`draw_start_times`): the voyages of a study do not depend on how the slots are
+split between workers, and the first ``k`` voyages of an ``n``-voyage study are the voyages of a
+``k``-voyage study (which makes the convergence plot of Fig. 21 a nested subsample). The brake
+power is not part of the key, so all powers and thrust models of one route direction start from
+the same draws (common random numbers: their differences are not blurred by sampling noise).
+
+Everything inside is SI (m, s, N, W, rad); times are seconds since the Unix epoch (UTC) as float.
+See docs/voyages.md for the rules as implemented and their choices.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, Protocol
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from ..errors import ModelError
+
+if TYPE_CHECKING:  # pragma: no cover
+    from ..config import ShipConfig, StudyConfig
+
+__all__ = [
+    "VoyageRules",
+    "FoilVariant",
+    "Route",
+    "SeaStateSampler",
+    "TableLookup",
+    "ShipPhysics",
+    "VoyageBatch",
+    "UnitResult",
+    "relative_wave_heading",
+    "stream_key",
+    "draw_start_times",
+    "march",
+    "simulate_unit",
+]
+
+#: Names of the sea-state fields a sampler returns (hindcast/track.py ``sample_along``).
+SEA_STATE_FIELDS = ("hs", "tp", "wave_dir_from", "wind_speed", "wind_dir_from")
+
+
+# --------------------------------------------------------------------------------------------
+# Inputs
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class VoyageRules:
+    """Limits and step of the voyage simulation (the route study's section 4.1).
+
+    Attributes
+    ----------
+    retraction_hs_m : float
+        Foils are retracted above this significant wave height. [m]
+    abort_hs_m : float
+        A voyage meeting a higher significant wave height is aborted and redrawn. [m]
+    tp_range_s : tuple of float
+        A voyage meeting a peak period outside ``[lo, hi]`` is aborted and redrawn. [s]
+    time_step_s : float
+        Marching time step (the last step of a voyage is shorter). [s]
+    max_attempts_factor : float
+        A unit of ``n`` voyages stops with an error after ``n * max_attempts_factor`` draws. [-]
+    max_duration_factor : float
+        A voyage longer than this many times its calm-water duration at the speed reached in
+        its first step is a model failure (a ship that cannot make way). [-]
+    """
+
+    retraction_hs_m: float = 6.0
+    abort_hs_m: float = 8.0
+    tp_range_s: tuple[float, float] = (3.0, 22.0)
+    time_step_s: float = 1800.0
+    max_attempts_factor: float = 5.0
+    max_duration_factor: float = 50.0
+
+    def __post_init__(self) -> None:
+        if not self.time_step_s > 0:
+            raise ValueError(f"time_step_s must be > 0 (got {self.time_step_s})")
+        if self.retraction_hs_m > self.abort_hs_m:
+            raise ValueError("retraction_hs_m is above abort_hs_m")
+        if not self.tp_range_s[0] < self.tp_range_s[1]:
+            raise ValueError(f"tp_range_s {self.tp_range_s} is not increasing")
+
+    @classmethod
+    def from_study(cls, study: StudyConfig) -> VoyageRules:
+        """The rules of a study config (``time_step_min`` converted to seconds)."""
+        return cls(
+            retraction_hs_m=study.retraction_hs_m,
+            abort_hs_m=study.abort_hs_m,
+            tp_range_s=(float(study.tp_range_s[0]), float(study.tp_range_s[1])),
+            time_step_s=60.0 * study.time_step_min,
+            max_attempts_factor=study.max_attempts_factor,
+        )
+
+
+@dataclass(frozen=True)
+class FoilVariant:
+    """How the ship with foils is modelled: thrust model, and whether the thrust is zeroed.
+
+    ``zero_thrust=True`` keeps the motion damping of the foils (``added_resistance_foils_n``)
+    but sets ``T_foils = 0`` (the route study's Table 5).
+    """
+
+    thrust_model: str
+    zero_thrust: bool = False
+
+
+class Route(Protocol):
+    """A route sailed in one direction (voyage/route.py ``Route``)."""
+
+    length_m: float
+
+    def position(self, distance_m: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Latitude [deg], longitude [deg] and course [rad, true] at a distance along. [m]"""
+
+
+class SeaStateSampler(Protocol):
+    """Sea state and wind at positions and times, one value per voyage.
+
+    Returns a mapping with ``hs`` [m], ``tp`` [s], ``wave_dir_from`` [deg true, coming from],
+    ``wind_speed`` [m/s] and ``wind_dir_from`` [deg true, coming from], each the shape of the
+    inputs.
+    """
+
+    def __call__(
+        self, lat_deg: np.ndarray, lon_deg: np.ndarray, time_s: np.ndarray
+    ) -> Mapping[str, np.ndarray]: ...
+
+
+class TableLookup(Protocol):
+    """Performance tables (tables/ ``PerformanceTables``).
+
+    ``lookup`` returns ``foil_thrust_n``, ``added_resistance_n`` (no foils),
+    ``added_resistance_foils_n`` and ``emerged_time_frac``, each the shape of the inputs.
+    """
+
+    def lookup(
+        self,
+        hs_m: np.ndarray,
+        tp_s: np.ndarray,
+        heading_rad: np.ndarray,
+        speed_m_s: np.ndarray,
+        thrust_model: str,
+    ) -> Mapping[str, np.ndarray]: ...
+
+
+@dataclass(frozen=True)
+class ShipPhysics:
+    """The ship-level models the marcher calls, bound to one ship.
+
+    Built by :meth:`from_ship` from the package's ship models; tests may build one from
+    analytic functions.
+
+    Attributes
+    ----------
+    calm_resistance : callable
+        ``R_T(V)`` [m/s] -> [N].
+    wind_resistance : callable
+        ``dR_wind(V, course_rad, wind_speed_m_s, wind_dir_from_rad)`` -> [N].
+    speed_for_power : callable
+        ``speed_for_power(P_B, resistance_fn, eta_d, eta_s, v_max_m_s)`` -> V [m/s].
+    eta_d, eta_s : float
+        Propulsive and transmission efficiency (eta_Dw = eta_D, as in the route study). [-]
+    v_max_m_s : float
+        Upper end of the speed search bracket. [m/s]
+    """
+
+    calm_resistance: Callable[[np.ndarray], np.ndarray]
+    wind_resistance: Callable[[np.ndarray, np.ndarray, np.ndarray, np.ndarray], np.ndarray]
+    speed_for_power: Callable[..., np.ndarray]
+    eta_d: float
+    eta_s: float
+    v_max_m_s: float = 12.0
+
+    @classmethod
+    def from_ship(cls, ship: ShipConfig, v_max_m_s: float | None = None) -> ShipPhysics:
+        """Bind the package's resistance, wind and power models to a ship config.
+
+        ``v_max_m_s`` defaults to the speed at Froude number 0.45 on Lpp, far above any speed a
+        displacement ship reaches at its installed power.
+        """
+        from ..constants import G
+        from ..ship.resistance import calm_water_resistance, speed_for_power
+        from ..ship.wind import wind_resistance
+
+        if v_max_m_s is None:
+            v_max_m_s = 0.45 * float(np.sqrt(G * ship.hull.lpp_m))
+
+        def calm(v: np.ndarray) -> np.ndarray:
+            return calm_water_resistance(ship, v)
+
+        def wind(v, course, ws, wd) -> np.ndarray:
+            return wind_resistance(ship, v, course, ws, wd)
+
+        return cls(
+            calm_resistance=calm,
+            wind_resistance=wind,
+            speed_for_power=speed_for_power,
+            eta_d=ship.propulsion.eta_d,
+            eta_s=ship.propulsion.eta_s,
+            v_max_m_s=v_max_m_s,
+        )
+
+
+# --------------------------------------------------------------------------------------------
+# Small pure functions
+# --------------------------------------------------------------------------------------------
+
+
+def relative_wave_heading(course_rad: ArrayLike, wave_dir_from_rad: ArrayLike) -> np.ndarray:
+    """Relative wave heading beta from the ship's course and the direction waves come from.
+
+    beta = | wrap_pi(course - (wave_dir_from + pi)) |: 0 in following seas, pi/2 abeam,
+    pi in head seas (waves coming from dead ahead); port and starboard alike.
+
+    Parameters
+    ----------
+    course_rad : array_like
+        Course over ground, the direction of travel, clockwise from true north. [rad]
+    wave_dir_from_rad : array_like
+        Mean direction the waves come from, clockwise from true north. [rad]
+
+    Returns
+    -------
+    numpy.ndarray
+        beta in [0, pi]. [rad]
+    """
+    d = np.asarray(course_rad, dtype=float) - (np.asarray(wave_dir_from_rad, dtype=float) + np.pi)
+    return np.abs((d + np.pi) % (2.0 * np.pi) - np.pi)
+
+
+def stream_key(route: str, direction: str) -> int:
+    """A stable 64-bit integer naming a route direction in the random streams."""
+    digest = hashlib.sha256(f"{route}\x1f{direction}".encode()).digest()
+    return int.from_bytes(digest[:8], "little")
+
+
+def draw_start_times(
+    seed: int,
+    key: int,
+    slots: ArrayLike,
+    attempt: int | ArrayLike,
+    window_start_s: float,
+    window_end_s: float,
+) -> np.ndarray:
+    """Uniform random start times, one independent random stream per (slot, attempt).
+
+    Start time = window_start + floor(u (window_end - window_start)) whole seconds, with u the
+    first uniform of ``numpy.random.default_rng([seed, key, slot, attempt])``. The draw of a slot
+    depends only on those four integers, never on the order or grouping of the calls.
+
+    Parameters
+    ----------
+    seed : int
+        Study seed.
+    key : int
+        Route-direction key (:func:`stream_key`).
+    slots : array_like of int
+        Voyage slots (0 .. n_voyages - 1).
+    attempt : int or array_like of int
+        Draw number of each slot (0 first, then 1, 2, ... after aborts).
+    window_start_s, window_end_s : float
+        Window of start times, seconds since the Unix epoch (UTC). [s]
+
+    Returns
+    -------
+    numpy.ndarray
+        Start times, seconds since the Unix epoch, shape of ``slots``. [s]
+    """
+    slots = np.asarray(slots, dtype=np.int64)
+    attempts = np.broadcast_to(np.asarray(attempt, dtype=np.int64), slots.shape)
+    span = float(window_end_s) - float(window_start_s)
+    u = np.array(
+        [
+            np.random.default_rng([int(seed), int(key), int(s), int(a)]).random()
+            for s, a in zip(slots.ravel(), attempts.ravel(), strict=True)
+        ]
+    ).reshape(slots.shape)
+    return float(window_start_s) + np.floor(u * span)
+
+
+# --------------------------------------------------------------------------------------------
+# Marching
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass
+class VoyageBatch:
+    """Results of marching a batch of voyages once (one attempt each).
+
+    Arrays of shape (n,) unless stated; ``v`` indexes the foil variants.
+
+    Attributes
+    ----------
+    start_s : start time, seconds since the Unix epoch. [s]
+    aborted : bool, the voyage met an abort sea state (its other fields are then partial).
+    duration_s : sailing time. [s]
+    distance_m : distance sailed (the route length when not aborted). [m]
+    energy_no_foils_j : brake energy of the ship without foils. [J]
+    energy_foils_j : (n_variants, n) brake energy of the ship with foils. [J]
+    retracted_s : (n_variants, n) time with the foils retracted. [s]
+    emerged_s : (n_variants, n) time with any foil section out of the water. [s]
+    n_steps : number of time steps sailed.
+    """
+
+    start_s: np.ndarray
+    aborted: np.ndarray
+    duration_s: np.ndarray
+    distance_m: np.ndarray
+    energy_no_foils_j: np.ndarray
+    energy_foils_j: np.ndarray
+    retracted_s: np.ndarray
+    emerged_s: np.ndarray
+    n_steps: np.ndarray
+
+
+def _sea_state_si(sea: Mapping[str, np.ndarray], n: int) -> dict[str, np.ndarray]:
+    """Hindcast fields as float arrays, directions converted from degrees to radians."""
+    missing = [k for k in SEA_STATE_FIELDS if k not in sea]
+    if missing:
+        raise ModelError(f"sea-state sampler returned no {', '.join(missing)}")
+    out = {k: np.broadcast_to(np.asarray(sea[k], dtype=float), (n,)) for k in SEA_STATE_FIELDS}
+    out["wave_dir_from"] = np.deg2rad(out["wave_dir_from"])
+    out["wind_dir_from"] = np.deg2rad(out["wind_dir_from"])
+    return out
+
+
+def _where_text(lat, lon, t_s) -> str:
+    when = np.datetime64(int(round(float(t_s))), "s")
+    return f"at {float(lat):.3f} N {float(lon):.3f} E, {when}"
+
+
+def march(
+    route: Route,
+    sample: SeaStateSampler,
+    physics: ShipPhysics,
+    tables: TableLookup,
+    brake_power_w: float,
+    start_s: ArrayLike,
+    rules: VoyageRules,
+    variants: Sequence[FoilVariant],
+) -> VoyageBatch:
+    """March a batch of voyages along a route once, all at one constant brake power.
+
+    Parameters
+    ----------
+    route : Route
+        The route in the direction sailed.
+    sample : SeaStateSampler
+        Sea state and wind at (lat, lon, time).
+    physics : ShipPhysics
+        Calm-water and wind resistance, speed solver and efficiencies of the ship.
+    tables : TableLookup
+        Added resistance with and without foils, foil thrust and emergence.
+    brake_power_w : float
+        Constant brake power of the ship without foils. [W]
+    start_s : array_like
+        Start times, seconds since the Unix epoch, shape (n,). [s]
+    rules : VoyageRules
+        Step, retraction and abort limits.
+    variants : sequence of FoilVariant
+        Foil models evaluated on the same voyages (they share the ship without foils).
+
+    Returns
+    -------
+    VoyageBatch
+    """
+    start = np.atleast_1d(np.asarray(start_s, dtype=float))
+    n, nv = start.size, len(variants)
+    if nv == 0:
+        raise ValueError("march needs at least one foil variant")
+    length = float(route.length_m)
+    p_b = float(brake_power_w)
+    eta = physics.eta_d * physics.eta_s
+    models = sorted({v.thrust_model for v in variants})
+    tp_lo, tp_hi = rules.tp_range_s
+
+    s = np.zeros(n)
+    t = start.copy()
+    active = np.ones(n, dtype=bool)
+    aborted = np.zeros(n, dtype=bool)
+    n_steps = np.zeros(n, dtype=np.int64)
+    e_nf = np.zeros(n)
+    e_f = np.zeros((nv, n))
+    t_ret = np.zeros((nv, n))
+    t_em = np.zeros((nv, n))
+    max_dt_total = None
+    model0 = models[0]  # the ship without foils does not depend on the thrust model
+
+    while active.any():
+        idx = np.flatnonzero(active)
+        m = idx.size
+        lat, lon, course = route.position(s[idx])
+        course = np.broadcast_to(np.asarray(course, dtype=float), (m,))
+        sea = _sea_state_si(sample(np.asarray(lat), np.asarray(lon), t[idx]), m)
+        hs, tp = sea["hs"], sea["tp"]
+        bad = ~(np.isfinite(hs) & np.isfinite(tp)) | (hs > rules.abort_hs_m)
+        bad |= (tp < tp_lo) | (tp > tp_hi)
+        if bad.any():
+            aborted[idx[bad]] = True
+            active[idx[bad]] = False
+            ok = ~bad
+            if not ok.any():
+                continue
+            idx, lat, lon, course = idx[ok], np.asarray(lat)[ok], np.asarray(lon)[ok], course[ok]
+            sea = {k: v[ok] for k, v in sea.items()}
+            hs, tp, m = sea["hs"], sea["tp"], idx.size
+        beta = relative_wave_heading(course, sea["wave_dir_from"])
+        ws, wd = sea["wind_speed"], sea["wind_dir_from"]
+
+        def resistance_no_foils(v, hs=hs, tp=tp, beta=beta, course=course, ws=ws, wd=wd):  # noqa: B008
+            wave = tables.lookup(hs, tp, beta, v, model0)["added_resistance_n"]
+            return physics.calm_resistance(v) + physics.wind_resistance(v, course, ws, wd) + wave
+
+        v = physics.speed_for_power(
+            np.full(m, p_b), resistance_no_foils, physics.eta_d, physics.eta_s, physics.v_max_m_s
+        )
+        v = np.asarray(v, dtype=float)
+        bad_v = ~np.isfinite(v) | (v <= 0)
+        if bad_v.any():
+            j = int(np.flatnonzero(bad_v)[0])
+            raise ModelError(
+                f"no speed balances the brake power {p_b / 1e3:.0f} kW "
+                f"{_where_text(lat[j], lon[j], t[idx[j]])} (Hs {hs[j]:.2f} m, Tp {tp[j]:.2f} s); "
+                f"the speed search bracket is 0-{physics.v_max_m_s:.1f} m/s"
+            )
+        if max_dt_total is None:  # calm-ish reference duration of the first step
+            max_dt_total = rules.max_duration_factor * length / max(float(np.median(v)), 1e-3)
+
+        remaining = length - s[idx]
+        last = v * rules.time_step_s >= remaining
+        dt = np.where(last, remaining / v, rules.time_step_s)
+
+        r_calm = physics.calm_resistance(v)
+        r_wind = physics.wind_resistance(v, course, ws, wd)
+        looked = {mdl: tables.lookup(hs, tp, beta, v, mdl) for mdl in models}
+        e_nf[idx] += p_b * dt
+        for k, var in enumerate(variants):
+            d = looked[var.thrust_model]
+            thrust = 0.0 if var.zero_thrust else np.asarray(d["foil_thrust_n"], dtype=float)
+            r_f = r_calm + r_wind + np.asarray(d["added_resistance_foils_n"], dtype=float) - thrust
+            p_dep = np.maximum(r_f, 0.0) * v / eta
+            retract = (hs > rules.retraction_hs_m) | (p_dep >= p_b)
+            p_f = np.where(retract, p_b, p_dep)
+            em = np.where(retract, 0.0, np.asarray(d["emerged_time_frac"], dtype=float))
+            e_f[k, idx] += p_f * dt
+            t_ret[k, idx] += np.where(retract, dt, 0.0)
+            t_em[k, idx] += em * dt
+
+        s[idx] = np.where(last, length, s[idx] + v * dt)
+        t[idx] += dt
+        n_steps[idx] += 1
+        active[idx[last]] = False
+        late = active & (t - start > max_dt_total)
+        if late.any():
+            j = int(np.flatnonzero(late)[0])
+            raise ModelError(
+                f"voyage starting {np.datetime64(int(start[j]), 's')} has not arrived after "
+                f"{(t[j] - start[j]) / 3600:.0f} h ({s[j] / 1e3:.0f} of {length / 1e3:.0f} km)"
+            )
+
+    return VoyageBatch(
+        start_s=start,
+        aborted=aborted,
+        duration_s=t - start,
+        distance_m=s,
+        energy_no_foils_j=e_nf,
+        energy_foils_j=e_f,
+        retracted_s=t_ret,
+        emerged_s=t_em,
+        n_steps=n_steps,
+    )
+
+
+# --------------------------------------------------------------------------------------------
+# Aborts and replacement draws
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass
+class UnitResult:
+    """Completed voyages of some slots of one unit (route, direction, brake power).
+
+    Arrays of shape (n,) in slot order unless stated; ``v`` indexes ``variants``.
+
+    Attributes
+    ----------
+    slots : voyage slot numbers.
+    attempt : draw number that completed (= aborted draws before it, for this slot).
+    start_s, duration_s, distance_m : as in :class:`VoyageBatch`. [s], [s], [m]
+    energy_no_foils_j : [J]; energy_foils_j, retracted_s, emerged_s : (n_variants, n). [J], [s]
+    n_draws : total draws made for these slots (completed + aborted).
+    n_steps : total marching steps (a cost figure).
+    """
+
+    slots: np.ndarray
+    attempt: np.ndarray
+    start_s: np.ndarray
+    duration_s: np.ndarray
+    distance_m: np.ndarray
+    energy_no_foils_j: np.ndarray
+    energy_foils_j: np.ndarray
+    retracted_s: np.ndarray
+    emerged_s: np.ndarray
+    n_draws: int
+    n_steps: int
+    meta: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def n_aborted(self) -> int:
+        """Aborted draws of these slots."""
+        return int(self.attempt.sum())
+
+    @staticmethod
+    def concatenate(parts: Sequence[UnitResult]) -> UnitResult:
+        """Join results of disjoint slot sets of one unit, in slot order."""
+        if not parts:
+            raise ValueError("nothing to concatenate")
+        slots = np.concatenate([p.slots for p in parts])
+        order = np.argsort(slots, kind="stable")
+
+        def cat(name: str, axis: int = 0) -> np.ndarray:
+            a = np.concatenate([getattr(p, name) for p in parts], axis=axis)
+            return np.take(a, order, axis=axis)
+
+        return UnitResult(
+            slots=slots[order],
+            attempt=cat("attempt"),
+            start_s=cat("start_s"),
+            duration_s=cat("duration_s"),
+            distance_m=cat("distance_m"),
+            energy_no_foils_j=cat("energy_no_foils_j"),
+            energy_foils_j=cat("energy_foils_j", 1),
+            retracted_s=cat("retracted_s", 1),
+            emerged_s=cat("emerged_s", 1),
+            n_draws=sum(p.n_draws for p in parts),
+            n_steps=sum(p.n_steps for p in parts),
+            meta=dict(parts[0].meta),
+        )
+
+
+def simulate_unit(
+    route: Route,
+    sample: SeaStateSampler,
+    physics: ShipPhysics,
+    tables: TableLookup,
+    brake_power_w: float,
+    rules: VoyageRules,
+    variants: Sequence[FoilVariant],
+    *,
+    seed: int,
+    key: int,
+    slots: ArrayLike,
+    n_voyages_unit: int,
+    window_start_s: float,
+    window_end_s: float,
+    label: str = "",
+) -> UnitResult:
+    """Complete voyages for the given slots of a unit, redrawing every aborted one.
+
+    Every slot first draws attempt 0; the slots whose voyage was aborted draw again with attempt
+    1, and so on. A slot's result therefore depends only on (seed, key, slot) and the models,
+    not on the other slots in the call.
+
+    Parameters
+    ----------
+    route, sample, physics, tables, brake_power_w, rules, variants
+        As in :func:`march`.
+    seed : int
+        Study seed.
+    key : int
+        Route-direction key (:func:`stream_key`).
+    slots : array_like of int
+        The voyage slots to complete.
+    n_voyages_unit : int
+        Voyages of the whole unit; the draws are bounded by ``n_voyages_unit *
+        rules.max_attempts_factor`` (a :class:`~wavefoil_routes.errors.ModelError` beyond).
+    window_start_s, window_end_s : float
+        Window of start times, seconds since the Unix epoch. [s]
+    label : str
+        Names the unit in error messages.
+
+    Returns
+    -------
+    UnitResult
+    """
+    slots = np.atleast_1d(np.asarray(slots, dtype=np.int64))
+    n, nv = slots.size, len(variants)
+    max_draws = int(np.floor(n_voyages_unit * rules.max_attempts_factor))
+    attempt = np.zeros(n, dtype=np.int64)
+    out_start = np.zeros(n)
+    out_dur = np.zeros(n)
+    out_dist = np.zeros(n)
+    out_enf = np.zeros(n)
+    out_ef = np.zeros((nv, n))
+    out_ret = np.zeros((nv, n))
+    out_em = np.zeros((nv, n))
+    pending = np.arange(n)
+    n_draws = 0
+    n_steps = 0
+    while pending.size:
+        if n_draws + pending.size > max_draws:
+            raise ModelError(
+                f"{label or 'unit'}: {n_draws} draws completed only {n - pending.size} of {n} "
+                f"voyages (limit n_voyages x max_attempts_factor = {max_draws} draws); "
+                f"the hindcast meets Hs > {rules.abort_hs_m} m or Tp outside "
+                f"{rules.tp_range_s[0]}-{rules.tp_range_s[1]} s too often on this route"
+            )
+        starts = draw_start_times(
+            seed, key, slots[pending], attempt[pending], window_start_s, window_end_s
+        )
+        batch = march(route, sample, physics, tables, brake_power_w, starts, rules, variants)
+        n_draws += pending.size
+        n_steps += int(batch.n_steps.sum())
+        ok = ~batch.aborted
+        done = pending[ok]
+        out_start[done] = batch.start_s[ok]
+        out_dur[done] = batch.duration_s[ok]
+        out_dist[done] = batch.distance_m[ok]
+        out_enf[done] = batch.energy_no_foils_j[ok]
+        out_ef[:, done] = batch.energy_foils_j[:, ok]
+        out_ret[:, done] = batch.retracted_s[:, ok]
+        out_em[:, done] = batch.emerged_s[:, ok]
+        pending = pending[~ok]
+        attempt[pending] += 1
+    return UnitResult(
+        slots=slots,
+        attempt=attempt,
+        start_s=out_start,
+        duration_s=out_dur,
+        distance_m=out_dist,
+        energy_no_foils_j=out_enf,
+        energy_foils_j=out_ef,
+        retracted_s=out_ret,
+        emerged_s=out_em,
+        n_draws=n_draws,
+        n_steps=n_steps,
+    )

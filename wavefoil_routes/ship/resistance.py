@@ -32,7 +32,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..constants import KNOT, NU_WATER, RHO_WATER, G
-from ..errors import ConfigError, ModelError, UserInputError
+from ..errors import ConfigError, ModelError, NotImplementedPhysicsError, UserInputError
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..config import ShipConfig
@@ -44,6 +44,7 @@ __all__ = [
     "ittc57_friction",
     "froude_length",
     "correlation_allowance_vienna",
+    "hollenbach_wetted_surface",
     "hollenbach_components",
     "hollenbach",
     "TabulatedResistance",
@@ -178,6 +179,45 @@ def correlation_allowance_vienna(lpp_m: float) -> float:
     ship_model_lib (see ../shared/reference/hydro/PROVENANCE.md section 1).
     """
     return (0.35 - 0.002 * lpp_m) * 1e-3 if lpp_m < 175.0 else 0.0
+
+
+def hollenbach_wetted_surface(
+    *,
+    lpp_m: float,
+    lwl_m: float,
+    beam_m: float,
+    draught_m: float,
+    cb: float,
+    propeller_diameter_m: float,
+    los_m: float | None = None,
+    trim_m: float = 0.0,
+    screws: Screws = "single",
+) -> float:
+    """Hollenbach's estimate of the wetted surface, single screw, design draught. [m^2]
+
+    S = k L (B + 2T), k = a0 + a1 Los/Lwl + a2 Lwl/L + a3 CB + a4 L/B + a5 B/T + a6 L/T
+    + a7 (T_A - T_F)/L + a8 D_P/T, with L = Lpp. The twin-screw sets are not offered: the public
+    transcriptions disagree in sign on two coefficients (../shared/reference/hydro/PROVENANCE.md).
+    """
+    if screws != "single":
+        raise NotImplementedPhysicsError(
+            "Hollenbach wetted surface: only the single-screw set is verified; give "
+            "hull.wetted_surface_m2 for a twin-screw ship"
+        )
+    los = lwl_m if los_m is None else los_m
+    a = (-0.6837, 0.2771, 0.6542, 0.6422, 0.0075, 0.0275, -0.0045, -0.4798, 0.0376)
+    k = (
+        a[0]
+        + a[1] * los / lwl_m
+        + a[2] * lwl_m / lpp_m
+        + a[3] * cb
+        + a[4] * lpp_m / beam_m
+        + a[5] * beam_m / draught_m
+        + a[6] * lpp_m / draught_m
+        + a[7] * trim_m / lpp_m
+        + a[8] * propeller_diameter_m / draught_m
+    )
+    return float(k * lpp_m * (beam_m + 2.0 * draught_m))
 
 
 class HollenbachComponents(NamedTuple):
@@ -530,17 +570,33 @@ def hollenbach_block_coefficient(ship: ShipConfig) -> float:
 
 def _hollenbach_kwargs(ship: ShipConfig) -> dict:
     hull, res = ship.hull, ship.resistance
-    if hull.wetted_surface_m2 is None:
-        raise ConfigError(
-            f"ship '{ship.name}': hull.wetted_surface_m2 is needed by the Hollenbach method"
+    cb = hollenbach_block_coefficient(ship)
+    screws = res.hollenbach_screws or hull.screws
+    wetted = hull.wetted_surface_m2
+    if wetted is None:
+        if hull.propeller_diameter_m is None:
+            raise ConfigError(
+                f"ship '{ship.name}': give hull.wetted_surface_m2, or hull.propeller_diameter_m "
+                "for Hollenbach's wetted-surface estimate"
+            )
+        wetted = hollenbach_wetted_surface(
+            lpp_m=hull.lpp_m,
+            lwl_m=hull.lwl_m,
+            beam_m=hull.beam_m,
+            draught_m=hull.draught_m,
+            cb=cb,
+            propeller_diameter_m=hull.propeller_diameter_m,
+            los_m=hull.los,
+            trim_m=hull.trim_m,
+            screws=screws,
         )
     return dict(
         lpp_m=hull.lpp_m,
         lwl_m=hull.lwl_m,
         beam_m=hull.beam_m,
         draught_m=hull.draught_m,
-        cb=hollenbach_block_coefficient(ship),
-        wetted_surface_m2=hull.wetted_surface_m2,
+        cb=cb,
+        wetted_surface_m2=wetted,
         los_m=hull.los,
         trim_m=hull.trim_m,
         propeller_diameter_m=hull.propeller_diameter_m,
@@ -549,7 +605,7 @@ def _hollenbach_kwargs(ship: ShipConfig) -> dict:
         n_bossings=hull.n_bossings,
         n_thrusters=hull.n_thrusters,
         curve=res.hollenbach_curve,
-        screws=res.hollenbach_screws or hull.screws,
+        screws=screws,
         correlation_allowance=res.correlation_allowance,
         clip_ratios=res.clip_ratios,
     )

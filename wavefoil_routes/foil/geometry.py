@@ -1,0 +1,143 @@
+"""Spanwise sections of the bow foils, placed on the hull in the seakeeping axes.
+
+Each foil is a straight-tapered, unswept wing whose quarter-chord line runs outboard from the
+root at the hull side with the span axis sloping ``span_slope_deg`` tip-down. It is cut into
+``n_sections`` strips of equal width along the span; each strip is represented by its
+quarter-chord midpoint, its mid-strip chord and its area (exact for a straight taper).
+
+Axes (conventions of the project): ``x`` forward from the LCG (= LCB) on the calm waterline,
+``y`` to port, ``z`` up. Foil ``0`` is the port foil, foil ``1`` the starboard one.
+
+Root position. The route study gives only the longitudinal position of the quarter chord
+(94.448 m forward of the AP). Unless ``root_depth_m`` is set, the root is put 1.5 m above the
+keel (``root_depth = T - 1.5 m``, 4.5 m for the case vessel), so that the tip, 8.5 sin 6 deg =
+0.89 m lower, stays 0.6 m above the baseline, inside the ship's depth envelope where the
+retraction boxes of Fig. 1 sit. Unless ``root_offset_m`` is set, the root is at the hull surface:
+the generated hull's half-breadth at that station and depth.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..config import ShipConfig
+from ..errors import NotImplementedPhysicsError, UserInputError
+
+__all__ = ["FoilSections", "foil_sections", "DEFAULT_ROOT_HEIGHT_ABOVE_KEEL_M"]
+
+#: Height of the root quarter chord above the keel when ``root_depth_m`` is not given. [m]
+DEFAULT_ROOT_HEIGHT_ABOVE_KEEL_M = 1.5
+
+
+@dataclass(frozen=True)
+class FoilSections:
+    """Spanwise sections of every foil, flattened: shape ``(count * n_sections,)``."""
+
+    x_m: NDArray[np.float64]  #: quarter-chord midpoint, forward of the LCG [m]
+    y_m: NDArray[np.float64]  #: to port [m]
+    z_m: NDArray[np.float64]  #: up from the calm waterline (negative: submerged) [m]
+    chord_m: NDArray[np.float64]  #: local chord [m]
+    width_m: NDArray[np.float64]  #: strip width along the span [m]
+    area_m2: NDArray[np.float64]  #: planform area of the strip [m^2]
+    side: NDArray[np.int64]  #: +1 port, -1 starboard
+    foil: NDArray[np.int64]  #: foil index (0 port, 1 starboard)
+    section: NDArray[np.int64]  #: section index along the span, 0 = innermost
+    span_slope_rad: NDArray[np.float64]  #: span axis below the horizontal, tip down [rad]
+    normal: NDArray[np.float64]  #: unit normal of the foil plane (x, y, z), shape (n, 3), n_z > 0
+    aspect_ratio: float  #: effective aspect ratio used for the lift slope [-]
+    root_depth_m: float  #: depth of the root quarter chord below the calm waterline [m]
+    root_offset_m: float  #: distance of the root from the centre plane [m]
+
+    @property
+    def size(self) -> int:
+        """Number of sections of all foils. [-]"""
+        return int(self.x_m.size)
+
+
+def foil_sections(ship: ShipConfig) -> FoilSections:
+    """Spanwise sections of the ship's foils in the seakeeping axes.
+
+    Parameters
+    ----------
+    ship
+        Ship config with a ``foils`` section.
+
+    Returns
+    -------
+    FoilSections
+
+    Raises
+    ------
+    UserInputError
+        If the ship has no foils, or a foil would pierce the keel line.
+    NotImplementedPhysicsError
+        For ``count`` other than 1 (port only) or 2 (port and starboard).
+    """
+    from ..ship.hull import hull_from_config
+    from .finite_span import aspect_ratio
+
+    fc = ship.foils
+    if fc is None:
+        raise UserInputError(f"{ship.name}: the ship config has no 'foils' section")
+    if fc.count not in (1, 2):
+        raise NotImplementedPhysicsError(
+            f"foils.count = {fc.count}: only one (port) or two (port + starboard) foils are modelled"
+        )
+    hull = hull_from_config(ship.hull, ship.name)
+    t = ship.hull.draught_m
+    root_depth = (
+        fc.root_depth_m if fc.root_depth_m is not None else t - DEFAULT_ROOT_HEIGHT_ABOVE_KEEL_M
+    )
+    x_root = fc.x_quarter_chord_from_ap_m + hull.x_ap_m
+    if not hull.x_m[0] <= x_root <= hull.x_m[-1]:
+        raise UserInputError(
+            f"foils.x_quarter_chord_from_ap_m = {fc.x_quarter_chord_from_ap_m} m is off the hull"
+        )
+    root_offset = (
+        fc.root_offset_m if fc.root_offset_m is not None else hull.half_breadth_at(x_root, root_depth)
+    )
+    gam = np.deg2rad(fc.span_slope_deg)
+    tip_depth = root_depth + fc.span_m * np.sin(gam)
+    if root_depth <= 0:
+        raise UserInputError(f"foils.root_depth_m = {root_depth} m: the root must be submerged")
+    if tip_depth > t + 1e-9:
+        raise UserInputError(
+            f"foil tip {tip_depth:.2f} m below the waterline is below the keel ({t} m)"
+        )
+    n = fc.n_sections
+    width = fc.span_m / n
+    s_mid = (np.arange(n) + 0.5) * width
+    chord = fc.root_chord_m + (fc.tip_chord_m - fc.root_chord_m) * s_mid / fc.span_m
+    sides = np.array([1, -1][: fc.count])
+    side = np.repeat(sides, n)
+    s = np.tile(s_mid, fc.count)
+    c = np.tile(chord, fc.count)
+    y = side * (root_offset + s * np.cos(gam))
+    z = -(root_depth + s * np.sin(gam))
+    normal = np.stack(
+        [np.zeros_like(s), side * np.sin(gam), np.full_like(s, np.cos(gam))], axis=-1
+    )
+    ar = (
+        fc.effective_aspect_ratio
+        if fc.effective_aspect_ratio is not None
+        else aspect_ratio(fc.span_m, fc.root_chord_m, fc.tip_chord_m, root_on_wall=True)
+    )
+    return FoilSections(
+        x_m=np.full(s.shape, x_root),
+        y_m=y,
+        z_m=z,
+        chord_m=c,
+        width_m=np.full(s.shape, width),
+        area_m2=c * width,
+        side=side.astype(np.int64),
+        foil=np.repeat(np.arange(fc.count), n).astype(np.int64),
+        section=np.tile(np.arange(n), fc.count).astype(np.int64),
+        span_slope_rad=np.full(s.shape, gam),
+        normal=normal,
+        aspect_ratio=float(ar),
+        root_depth_m=float(root_depth),
+        root_offset_m=float(root_offset),
+    )

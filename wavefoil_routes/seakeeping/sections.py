@@ -1,0 +1,348 @@
+"""Two-dimensional hull sections: Lewis forms and their heave added mass and damping.
+
+Every strip of the hull is represented by a Lewis form, the two-parameter conformal map of the
+unit circle that has the section's waterline beam ``2 b``, draught ``T`` and immersed area ``A``.
+The heave radiation problem of each form is solved in the frequency domain by the Ursell-Tasai
+multipole method: a pulsating wave source at the origin (giving the outgoing waves) plus
+``n_multipoles`` symmetric wave-free multipoles written in the mapped plane, whose complex
+coefficients are fitted to the body boundary condition by least squares on collocation points
+along the contour.
+
+Why Lewis forms and multipoles (and not a Frank close-fit source method):
+
+* the case vessel's lines are not public, so its hull is generated from main particulars, and a
+  generated section is defined exactly by ``(b, T, A)``, which is what a Lewis form carries;
+* the multipole expansion has no irregular frequencies, whereas a close-fit source method on a
+  section of B = 19.4 m, T = 6 m has its first irregular frequency near 1.5 rad/s, inside the
+  encounter-frequency range of head seas at 9-18 kn;
+* it is cheap (11 unknowns per section and frequency), so coefficients are tabulated once per hull.
+
+Coordinates in this module are those of the 2-D problem: ``xh`` horizontal (to port), ``yd``
+vertically *down* from the calm waterline, so the fluid is ``yd > 0``. The time factor is
+``exp(i omega t)``.
+
+References
+----------
+Lewis, F. M. (1929). The inertia of the water surrounding a vibrating ship. Trans. SNAME 37.
+Ursell, F. (1949). On the heaving motion of a circular cylinder on the surface of a fluid.
+    Q. J. Mech. Appl. Math. 2, 218-231.
+Tasai, F. (1959). On the damping force and added mass of ships heaving and pitching.
+    Rep. Res. Inst. Appl. Mech., Kyushu Univ. 7(26).
+Journee, J. M. J. & Adegeest, L. J. M. (2003). Theoretical manual of strip theory program
+    SEAWAY for Windows. TU Delft report 1370 (Lewis limits and the multipole formulation).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.special import exp1, sici
+
+from ..constants import G
+
+__all__ = [
+    "LewisForm",
+    "lewis_form",
+    "lewis_sigma_limits",
+    "lewis_contour",
+    "heave_added_mass_damping",
+    "far_field_amplitude",
+]
+
+#: Margin kept inside the Lewis validity limits when a section is clipped into them. [-]
+_SIGMA_MARGIN = 0.01
+
+
+@dataclass(frozen=True)
+class LewisForm:
+    """Lewis-form parameters of a set of sections (arrays of one shape).
+
+    The contour is ``xh = M((1 + a1) sin t - a3 sin 3t)``, ``yd = M((1 - a1) cos t + a3 cos 3t)``
+    for ``t`` in [-pi/2, pi/2] (``t = 0`` at the keel), with half-beam ``b = M (1 + a1 + a3)`` and
+    draught ``T = M (1 - a1 + a3)``.
+    """
+
+    scale_m: NDArray[np.float64]  #: M [m]
+    a1: NDArray[np.float64]  #: first map coefficient [-]
+    a3: NDArray[np.float64]  #: second map coefficient [-]
+    sigma: NDArray[np.float64]  #: area coefficient A / (2 b T) actually represented [-]
+
+
+def lewis_sigma_limits(h: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Range of area coefficients a Lewis form of half-beam/draught ratio ``h`` can have.
+
+    Parameters
+    ----------
+    h
+        Half-beam over draught ``b / T``. [-]
+
+    Returns
+    -------
+    sigma_min, sigma_max : numpy.ndarray
+        Limits of ``A / (2 b T)`` for a contour that neither crosses the centre plane nor loops.
+        [-]
+
+    Notes
+    -----
+    ``sigma_min = 3 pi/32 (2 - h')`` and ``sigma_max = pi/32 (10 + h + 1/h)``, with
+    ``h' = h`` for ``h <= 1`` and ``h' = 1/h`` otherwise (Journee & Adegeest 2003, ch. 3).
+    """
+    h = np.asarray(h, dtype=float)
+    hp = np.where(h <= 1.0, h, 1.0 / np.maximum(h, 1e-12))
+    smin = 3.0 * np.pi / 32.0 * (2.0 - hp)
+    smax = np.pi / 32.0 * (10.0 + h + 1.0 / np.maximum(h, 1e-12))
+    return smin, smax
+
+
+def lewis_form(half_breadth_m: ArrayLike, draught_m: ArrayLike, area_m2: ArrayLike) -> LewisForm:
+    """Lewis-form parameters of sections with given half-beam, draught and immersed area.
+
+    Parameters
+    ----------
+    half_breadth_m
+        Waterline half-beam ``b``. [m]
+    draught_m
+        Section draught ``T``. [m]
+    area_m2
+        Immersed section area ``A`` (both sides). [m^2]
+
+    Returns
+    -------
+    LewisForm
+        Sections with ``b <= 0`` or ``T <= 0`` get ``M = 0`` (no section). An area coefficient
+        outside :func:`lewis_sigma_limits` is clipped into the range (keeping ``b`` and ``T``), and
+        ``sigma`` reports the value used.
+
+    Notes
+    -----
+    With ``H = b / T`` and ``sigma = A / (2 b T)``:
+    ``c1 = 3 + 4 sigma/pi + (1 - 4 sigma/pi) ((H - 1)/(H + 1))**2``,
+    ``a3 = (-c1 + 3 + sqrt(9 - 2 c1)) / c1``, ``a1 = (1 + a3)(H - 1)/(H + 1)``,
+    ``M = b / (1 + a1 + a3)``.
+    """
+    b = np.asarray(half_breadth_m, dtype=float)
+    t = np.asarray(draught_m, dtype=float)
+    a = np.asarray(area_m2, dtype=float)
+    b, t, a = np.broadcast_arrays(b, t, a)
+    ok = (b > 0) & (t > 0) & (a > 0)
+    bs = np.where(ok, b, 1.0)
+    ts = np.where(ok, t, 1.0)
+    h = bs / ts
+    sigma = np.where(ok, a / (2.0 * bs * ts), np.pi / 4)
+    smin, smax = lewis_sigma_limits(h)
+    sigma = np.clip(sigma, smin * (1 + _SIGMA_MARGIN), smax * (1 - _SIGMA_MARGIN))
+    r = (h - 1.0) / (h + 1.0)
+    c1 = 3.0 + 4.0 * sigma / np.pi + (1.0 - 4.0 * sigma / np.pi) * r * r
+    a3 = (-c1 + 3.0 + np.sqrt(np.maximum(9.0 - 2.0 * c1, 0.0))) / c1
+    a1 = (1.0 + a3) * r
+    m = np.where(ok, bs / (1.0 + a1 + a3), 0.0)
+    return LewisForm(scale_m=m, a1=a1, a3=a3, sigma=sigma)
+
+
+def lewis_contour(
+    form: LewisForm, theta: ArrayLike
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Points of the Lewis contours at map angles ``theta`` (broadcast against the sections).
+
+    Parameters
+    ----------
+    form
+        Lewis forms, arrays of shape ``S``.
+    theta
+        Map angles, ``0`` at the keel, ``pi/2`` at the starboard... (positive ``xh``) waterline.
+        [rad]
+
+    Returns
+    -------
+    xh, yd : numpy.ndarray
+        Horizontal offset and depth below the waterline, shape ``S + theta.shape``. [m]
+    """
+    th = np.asarray(theta, dtype=float)
+    ex = (...,) + (None,) * th.ndim
+    m, a1, a3 = form.scale_m[ex], form.a1[ex], form.a3[ex]
+    xh = m * ((1 + a1) * np.sin(th) - a3 * np.sin(3 * th))
+    yd = m * ((1 - a1) * np.cos(th) + a3 * np.cos(3 * th))
+    return xh, yd
+
+
+def _source_potential(kw: NDArray[np.complex128]) -> tuple[NDArray, NDArray]:
+    """Analytic function of the 2-D deep-water wave source at the origin, and its derivative.
+
+    ``F(w) = 2 exp(i K w) (2 i Si(K w) + E1(-i K w))``, whose real part is
+    ``2 PV int_0^inf exp(-k yd) cos(k xh) / (k - K) dk``: a source ``-2 ln r`` at the origin that
+    satisfies ``K phi + d phi / d yd = 0`` on ``yd = 0`` and radiates ``-2 pi exp(-K yd) sin K|xh|``.
+    Returned as functions of ``K w``; ``dF/dw = K (i F - 2 / (K w))``.
+    """
+    si, _ = sici(kw)
+    f = 2.0 * np.exp(1j * kw) * (2j * si + exp1(-1j * kw))
+    dfdkw = 1j * f - 2.0 / kw
+    return f, dfdkw
+
+
+@dataclass(frozen=True)
+class _Collocation:
+    """Geometry of the half contours on which the body condition is imposed."""
+
+    w: NDArray[np.complex128]  # physical points xh + i yd, shape (S, P)
+    zeta: NDArray[np.complex128]  # mapped points on the unit circle, (P,)
+    dwdz: NDArray[np.complex128]  # dw/dzeta, (S, P)
+    normal: NDArray[np.complex128]  # unit normal into the fluid, nx + i ny, (S, P)
+    dl: NDArray[np.float64]  # arc-length weights, (S, P)
+
+
+def _collocation(form: LewisForm, n_points: int) -> _Collocation:
+    theta = (np.arange(n_points) + 0.5) * (0.5 * np.pi / n_points)
+    zeta = 1j * np.exp(-1j * theta)
+    m = form.scale_m[:, None]
+    a1 = form.a1[:, None]
+    a3 = form.a3[:, None]
+    w = m * (zeta + a1 / zeta + a3 / zeta**3)
+    dwdz = m * (1.0 - a1 / zeta**2 - 3.0 * a3 / zeta**4)
+    tangent = dwdz * (-1j * zeta)  # dw/dtheta
+    dl = np.abs(tangent) * (0.5 * np.pi / n_points)
+    normal = 1j * tangent / np.where(np.abs(tangent) > 0, np.abs(tangent), 1.0)
+    # orient into the fluid (away from the centre of the section)
+    flip = np.real(normal * np.conj(w)) < 0
+    normal = np.where(flip, -normal, normal)
+    return _Collocation(w=w, zeta=zeta, dwdz=dwdz, normal=normal, dl=dl)
+
+
+def _solve_heave(
+    form: LewisForm, omega: NDArray[np.float64], n_multipoles: int, n_points: int, g: float
+) -> tuple[NDArray[np.complex128], NDArray[np.complex128]]:
+    """Heave radiation of unit upward velocity: complex force per unit length and source strength.
+
+    Returns arrays of shape ``(S, W)``: the upward hydrodynamic force ``F = -(i omega a + b)``
+    divided by the density, and the complex source strength ``c_s``.
+    """
+    col = _collocation(form, n_points)
+    s, p = col.w.shape
+    nw = omega.size
+    kk = omega**2 / g  # (W,)
+    zeta = col.zeta
+    m = form.scale_m[:, None]
+    cmap = [np.ones(s), -form.a1, -3.0 * form.a3]  # w'(zeta) = M sum c_n zeta^(-2n)
+
+    # multipoles: F_m = zeta^(-2m) - i K M sum_n c_n zeta^-(2m+2n-1)/(2m+2n-1) = P_m + K Q_m
+    mm = np.arange(1, n_multipoles + 1)
+    p_val = zeta[None, :, None] ** (-2 * mm)[None, None, :]  # (1, P, N)
+    p_der = (-2 * mm) * zeta[None, :, None] ** (-2 * mm - 1)
+    q_val = np.zeros((s, p, n_multipoles), dtype=complex)
+    q_der = np.zeros((s, p, n_multipoles), dtype=complex)
+    for n, cn in enumerate(cmap):
+        e = 2 * mm + 2 * n - 1
+        cn = cn[:, None, None]
+        q_val += -1j * m[:, :, None] * cn * zeta[None, :, None] ** (-e) / e
+        q_der += 1j * m[:, :, None] * cn * zeta[None, :, None] ** (-e - 1)
+    nrm = col.normal[:, :, None]
+    jac = col.dwdz[:, :, None]
+    # normal derivatives of the real multipole potentials: Re(dF/dw * n)
+    dn_p = np.real(p_der / jac * nrm)  # (S, P, N)
+    dn_q = np.real(q_der / jac * nrm)
+    v_p = np.real(p_val) * np.ones((s, 1, 1))
+    v_q = np.real(q_val)
+
+    # source + standing wave (outgoing combination), per frequency
+    kw = kk[None, :, None] * col.w[:, None, :]  # (S, W, P)
+    fs, dfs = _source_potential(kw)
+    fr = np.exp(1j * kw)
+    kcol = kk[None, :, None]
+    nrm_w = col.normal[:, None, :]
+    dn_src = np.real(kcol * dfs * nrm_w) - 2j * np.pi * np.real(1j * kcol * fr * nrm_w)
+    v_src = np.real(fs) - 2j * np.pi * np.real(fr)
+
+    # least-squares system per (section, frequency): unknowns [c_s, p_1..p_N]
+    amat = np.empty((s, nw, p, n_multipoles + 1), dtype=complex)
+    amat[..., 0] = dn_src
+    amat[..., 1:] = dn_p[:, None] + kk[None, :, None, None] * dn_q[:, None]
+    rhs = -np.imag(col.normal)  # body velocity (0, -1) in (xh, yd) dotted with n: -ny
+    rhs = np.broadcast_to(rhs[:, None, :], (s, nw, p)).astype(complex)
+    ah = np.conj(np.swapaxes(amat, -1, -2))
+    lhs = ah @ amat
+    # mild Tikhonov regularisation against ill-conditioning of high-order multipoles
+    lhs += 1e-12 * np.trace(lhs, axis1=-2, axis2=-1)[..., None, None] * np.eye(n_multipoles + 1)
+    coef = np.linalg.solve(lhs, (ah @ rhs[..., None]))[..., 0]  # (S, W, N+1)
+
+    phi = coef[..., :1] * v_src + np.einsum(
+        "swn,swpn->swp", coef[..., 1:], (v_p[:, None] + kk[None, :, None, None] * v_q[:, None])
+    )
+    ny = np.imag(col.normal)[:, None, :]
+    # upward force per unit length / rho: int p n_yd dl over both halves, p = -rho i omega phi
+    force = -1j * omega[None, :] * 2.0 * np.sum(phi * ny * col.dl[:, None, :], axis=-1)
+    return force, coef[..., 0]
+
+
+def heave_added_mass_damping(
+    form: LewisForm,
+    omega_rad_s: ArrayLike,
+    rho: float = 1025.0,
+    g: float = G,
+    n_multipoles: int = 10,
+    n_points: int = 40,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Sectional heave added mass and damping of Lewis forms (Ursell-Tasai multipoles).
+
+    Parameters
+    ----------
+    form
+        Lewis forms, 1-D arrays of ``S`` sections.
+    omega_rad_s
+        Oscillation (encounter) frequencies, 1-D, > 0. [rad/s]
+    rho
+        Water density. [kg/m^3]
+    g
+        Acceleration of gravity. [m/s^2]
+    n_multipoles
+        Number of symmetric multipoles in the expansion. [-]
+    n_points
+        Collocation points on each half contour. [-]
+
+    Returns
+    -------
+    a33, b33 : numpy.ndarray
+        Added mass [kg/m] and damping [N s/m^2] per unit length, shape ``(S, W)``. Sections with
+        ``M = 0`` give zeros.
+
+    Notes
+    -----
+    The radiation force on a section heaving with upward velocity ``V exp(i omega t)`` is
+    ``-(i omega a33 + b33) V``.
+    """
+    omega = np.atleast_1d(np.asarray(omega_rad_s, dtype=float))
+    scale = np.atleast_1d(form.scale_m)
+    live = scale > 0
+    a33 = np.zeros((scale.size, omega.size))
+    b33 = np.zeros_like(a33)
+    if not np.any(live):
+        return a33, b33
+    sub = LewisForm(
+        scale_m=scale[live],
+        a1=np.atleast_1d(form.a1)[live],
+        a3=np.atleast_1d(form.a3)[live],
+        sigma=np.atleast_1d(form.sigma)[live],
+    )
+    force, _ = _solve_heave(sub, omega, n_multipoles, n_points, g)
+    a33[live] = -rho * np.imag(force) / omega[None, :]
+    b33[live] = -rho * np.real(force)
+    return a33, b33
+
+
+def far_field_amplitude(
+    form: LewisForm,
+    omega_rad_s: ArrayLike,
+    g: float = G,
+    n_multipoles: int = 10,
+    n_points: int = 40,
+) -> NDArray[np.float64]:
+    """Amplitude of the waves radiated to each side per unit heave velocity. [s]
+
+    The far-field potential is ``-2 pi i c_s exp(-K yd - i K |xh|)``, so the wave amplitude per
+    unit velocity is ``2 pi omega |c_s| / g``. Energy conservation then requires
+    ``b33 = rho g**2 A**2 / omega``; the tests use this as an independent check of the near-field
+    force integration.
+    """
+    omega = np.atleast_1d(np.asarray(omega_rad_s, dtype=float))
+    _, cs = _solve_heave(form, omega, n_multipoles, n_points, g)
+    return 2.0 * np.pi * omega[None, :] * np.abs(cs) / g

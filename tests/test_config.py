@@ -124,3 +124,33 @@ def test_table_file_resolved_next_to_config(capsys, tmp_path, configs):
     (tmp_path / "curve.csv").write_text("speed_kn,power\n10,80\n")
     rc, _, err = _run(capsys, ["config", "check", str(f)])
     assert rc == 2 and "resistance_kn" in err
+
+
+def test_readme_glossary_covers_ship_keys():
+    """Every key of the ship config models appears in the README glossary (with its unit in
+    the key's name or the table), so a new key cannot go undocumented."""
+    from wavefoil_routes.config import (
+        AboveWaterConfig,
+        HullConfig,
+        PropulsionConfig,
+        ResistanceConfig,
+        ShipConfig,
+        WindConfig,
+    )
+
+    readme = Path(__file__).resolve().parents[1] / "README.md"
+    if not readme.is_file():
+        pytest.skip("README.md not written yet")
+    text = readme.read_text()
+    models = (
+        ShipConfig,
+        HullConfig,
+        AboveWaterConfig,
+        ResistanceConfig,
+        PropulsionConfig,
+        WindConfig,
+    )
+    missing = [
+        f"{m.__name__}.{key}" for m in models for key in m.model_fields if f"`{key}`" not in text
+    ]
+    assert not missing, f"README glossary lacks {missing}"

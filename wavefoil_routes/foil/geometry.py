@@ -84,7 +84,7 @@ def foil_sections(ship: ShipConfig) -> FoilSections:
         raise UserInputError(f"{ship.name}: the ship config has no 'foils' section")
     if fc.count not in (1, 2):
         raise NotImplementedPhysicsError(
-            f"foils.count = {fc.count}: only one (port) or two (port + starboard) foils are modelled"
+            f"foils.count = {fc.count}: only 1 (port) or 2 (port + starboard) foils are modelled"
         )
     hull = hull_from_config(ship.hull, ship.name)
     t = ship.hull.draught_m
@@ -97,7 +97,9 @@ def foil_sections(ship: ShipConfig) -> FoilSections:
             f"foils.x_quarter_chord_from_ap_m = {fc.x_quarter_chord_from_ap_m} m is off the hull"
         )
     root_offset = (
-        fc.root_offset_m if fc.root_offset_m is not None else hull.half_breadth_at(x_root, root_depth)
+        fc.root_offset_m
+        if fc.root_offset_m is not None
+        else hull.half_breadth_at(x_root, root_depth)
     )
     gam = np.deg2rad(fc.span_slope_deg)
     tip_depth = root_depth + fc.span_m * np.sin(gam)
@@ -117,9 +119,7 @@ def foil_sections(ship: ShipConfig) -> FoilSections:
     c = np.tile(chord, fc.count)
     y = side * (root_offset + s * np.cos(gam))
     z = -(root_depth + s * np.sin(gam))
-    normal = np.stack(
-        [np.zeros_like(s), side * np.sin(gam), np.full_like(s, np.cos(gam))], axis=-1
-    )
+    normal = np.stack([np.zeros_like(s), side * np.sin(gam), np.full_like(s, np.cos(gam))], axis=-1)
     ar = (
         fc.effective_aspect_ratio
         if fc.effective_aspect_ratio is not None

@@ -172,7 +172,8 @@ def _source_potential(kw: NDArray[np.complex128]) -> tuple[NDArray, NDArray]:
 
     ``F(w) = 2 exp(i K w) (2 i Si(K w) + E1(-i K w))``, whose real part is
     ``2 PV int_0^inf exp(-k yd) cos(k xh) / (k - K) dk``: a source ``-2 ln r`` at the origin that
-    satisfies ``K phi + d phi / d yd = 0`` on ``yd = 0`` and radiates ``-2 pi exp(-K yd) sin K|xh|``.
+    satisfies ``K phi + d phi / d yd = 0`` on ``yd = 0`` and radiates
+    ``-2 pi exp(-K yd) sin K|xh|``.
     Returned as functions of ``K w``; ``dF/dw = K (i F - 2 / (K w))``.
     """
     si, _ = sici(kw)

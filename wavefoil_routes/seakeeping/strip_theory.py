@@ -4,9 +4,10 @@ Conventions (project-wide): relative heading ``beta`` between the course and the
 waves travel, 0 following, 90 beam, 180 head seas; ship axes ``x`` forward, ``y`` to port, ``z``
 up, origin on the calm waterline at the LCG (= LCB); heave ``eta3`` up, pitch ``eta5`` bow-down;
 a point at ``x`` moves vertically by ``eta3 - x eta5``. Incident wave in ship axes
-``zeta = Re{zeta_a exp(i(omega_e t - k x cos beta - k y sin beta))}``, deep water, ``k = omega**2/g``,
-``omega_e = omega - k U cos beta``. RAOs are complex amplitudes per unit ``zeta_a`` with the same
-time factor: phases are relative to the wave crest at the origin (a positive phase is a lead).
+``zeta = Re{zeta_a exp(i(omega_e t - k x cos beta - k y sin beta))}``, deep water,
+``k = omega**2/g``, ``omega_e = omega - k U cos beta``. RAOs are complex amplitudes per unit
+``zeta_a`` with the same time factor: phases are relative to the wave crest at the origin (a
+positive phase is a lead).
 
 Equations, ``sum_k [-omega_e**2 (M_jk + A_jk) + i omega_e B_jk + C_jk] eta_k = F_j`` for
 ``j, k = 3, 5``, with the Salvesen-Tuck-Faltinsen (1970) speed terms (no transom terms: the
@@ -23,7 +24,8 @@ with ``a(x), b(x)`` the 2-D heave added mass and damping of the Lewis section at
 
 Exciting force: sectional Froude-Krylov force from the incident pressure integrated exactly over
 the Lewis contour, ``f_FK = rho g exp(-i k x cos b) int exp(-k d) cos(k y sin b) n dl``, plus the
-STF diffraction force ``h = (i omega_e a + b) w``, with ``w = i omega exp(-i k x cos b) f_FK/(rho g 2b)``
+STF diffraction force ``h = (i omega_e a + b) w``, with
+``w = i omega exp(-i k x cos b) f_FK/(rho g 2b)``
 the incident vertical velocity reduced to the section's equivalent depth (the depth that gives
 the same Froude-Krylov force); ``F3 = int (f_FK + h)``,
 ``F5 = -int x (f_FK + h) - U/(i omega_e) int h``. The lateral part of the STF diffraction
@@ -45,7 +47,7 @@ import xarray as xr
 from numpy.typing import ArrayLike, NDArray
 
 from ..config import ShipConfig
-from ..constants import G, RHO_WATER
+from ..constants import RHO_WATER, G
 from ..errors import UserInputError
 from ..foil.geometry import FoilSections, foil_sections
 from ..ship.hull import Hull, hull_from_config, hydrostatics
@@ -143,8 +145,10 @@ def strip_model(
     nydl = 2.0 * dxh * 0.25 * np.pi * gw
     depth_g = hull.draught_design_m - (kg_m if kg_m is not None else hull.draught_design_m)
     depth_b = hull.draught_design_m - hs["kb_m"]
-    c55 = rho * g * (
-        float(np.trapezoid(2 * hull.half_breadth_m * x * x, x)) + vol * (depth_g - depth_b)
+    c55 = (
+        rho
+        * g
+        * (float(np.trapezoid(2 * hull.half_breadth_m * x * x, x)) + vol * (depth_g - depth_b))
     )
     return StripModel(
         hull=hull,

@@ -131,7 +131,7 @@ def _power_form_coefficient(n: float) -> float:
 
 
 def _cut_up_draught(b: NDArray, a: NDArray, t_design: float) -> NDArray:
-    """Largest draught <= ``t_design`` at which a Lewis form can carry area ``a`` with beam ``2b``."""
+    """Largest draught <= ``t_design`` at which a Lewis form carries area ``a``, beam ``2b``."""
     t = np.full(b.shape, t_design)
     for i in np.nonzero((b > 0) & (a > 0))[0]:
 
@@ -208,7 +208,9 @@ def parametric_hull(
     cw_f = cwp - waterline_fore_aft_split
     cw_a = cwp + waterline_fore_aft_split
     if not (0.5 < cw_f < 1.0 and 0.5 < cw_a < 1.0):
-        raise UserInputError("waterline_fore_aft_split leaves a waterline coefficient outside 0.5-1")
+        raise UserInputError(
+            "waterline_fore_aft_split leaves a waterline coefficient outside 0.5-1"
+        )
     m_f, m_a = cw_f / (1 - cw_f), cw_a / (1 - cw_a)
 
     def sac_equations(p: NDArray) -> list[float]:
@@ -317,11 +319,17 @@ def read_offsets(path: Path | str) -> pd.DataFrame:
 
 
 def wigley_offsets(
-    length_m: float, beam_m: float, draught_m: float, variant: str = "III", n_x: int = 41, n_z: int = 21
+    length_m: float,
+    beam_m: float,
+    draught_m: float,
+    variant: str = "III",
+    n_x: int = 41,
+    n_z: int = 21,
 ) -> pd.DataFrame:
     """Offsets of Journee's (1992) Wigley hulls in the layout of :func:`read_offsets`.
 
-    ``y = B/2 (1 - zeta**2)(1 - xi**2)(1 + 0.2 xi**2) + B/2 alpha zeta**2 (1 - zeta**8)(1 - xi**2)**4``
+    ``y = B/2 (1 - zeta**2)(1 - xi**2)(1 + 0.2 xi**2)
+    + B/2 alpha zeta**2 (1 - zeta**8)(1 - xi**2)**4``
     with ``xi = 2x/L``, ``zeta = z/T`` (depth), and ``alpha = 1`` for variants I/II, 0 for III/IV.
     """
     alpha = {"I": 1.0, "II": 1.0, "III": 0.0, "IV": 0.0}.get(variant)
@@ -332,9 +340,13 @@ def wigley_offsets(
     xg, zg = np.meshgrid(xs, zs, indexing="ij")
     xi = 2.0 * xg / length_m
     ze = (draught_m - zg) / draught_m
-    y = 0.5 * beam_m * (
-        (1 - ze**2) * (1 - xi**2) * (1 + 0.2 * xi**2)
-        + alpha * ze**2 * (1 - ze**8) * (1 - xi**2) ** 4
+    y = (
+        0.5
+        * beam_m
+        * (
+            (1 - ze**2) * (1 - xi**2) * (1 + 0.2 * xi**2)
+            + alpha * ze**2 * (1 - ze**8) * (1 - xi**2) ** 4
+        )
     )
     return pd.DataFrame(
         {

@@ -1,0 +1,294 @@
+"""Added resistance in regular waves: quadratic transfer functions ``R_aw / zeta_a**2``.
+
+Our model (with or without foils) is the sum of two parts:
+
+* **motion (radiation) part**, Gerritsma & Beukelman (1972) in the oblique-wave form of Journee &
+  Adegeest (2003): the mean power of the added resistance equals the energy radiated by the
+  hull's damping waves,
+
+      R_m = -(k cos beta / (2 omega_e)) int_L b*(x) |V_rel(x)|**2 dx,
+      b*(x) = b33(x) - U d a33/dx,
+
+  with ``V_rel`` the vertical velocity of the section relative to the incident water at its
+  equivalent depth (from the strip-theory solution, so the foils' motion damping lowers it), and
+  ``beta`` our heading (180 head seas);
+* **short-wave reflection part**, the asymptote of Faltinsen, Minsaas, Liapis & Skjordal (1980)
+  integrated along the generated waterline on the side the waves hit,
+
+      F_n = rho g zeta_a**2 / 2 [sin**2(theta - b_F)
+            + (2 omega U / g)(1 - cos theta cos(theta - b_F))],
+      R_r = alpha_d(k T) int_{non-shadow} F_n sin theta dl,
+
+  (``b_F = pi - beta``, ``theta`` the waterline angle, mirrored for the starboard side), with the
+  draught factor of Fujii & Takahashi (1975), ``alpha_d = pi**2 I1**2 / (pi**2 I1**2 + K1**2)`` at
+  ``kT``, which hands the short-wave range to the reflection term and switches it off in long
+  waves, as VERES does (route study section 4.3). The speed correction is Faltinsen's own
+  ``2 omega U / g`` term.
+
+Liu & Papanikolaou (2020) is implemented separately (:func:`liu_papanikolaou`) as an independent
+empirical estimate for the bare hull.
+
+Headings: ``beta`` in radians, 0 following, pi head seas. Frequencies are absolute wave
+frequencies.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.special import ive, kve
+
+from ..config import ShipConfig
+from ..constants import RHO_WATER, G
+from ..errors import NotImplementedPhysicsError, UserInputError
+from ..ship.hull import Hull
+from .strip_theory import MotionSolution, StripModel, ship_strip_model, solve_motions
+
+__all__ = [
+    "gerritsma_beukelman",
+    "draught_factor_fujii_takahashi",
+    "faltinsen_reflection",
+    "added_resistance_qtf",
+    "qtf_from_solution",
+    "liu_papanikolaou",
+]
+
+
+def gerritsma_beukelman(model: StripModel, sol: MotionSolution) -> NDArray[np.float64]:
+    """Motion part of the added resistance, radiated-energy method. [N/m^2]
+
+    Parameters
+    ----------
+    model
+        Strip-theory model the solution was computed with.
+    sol
+        Motion solution (grid shape ``P``).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``R_m / zeta_a**2`` on the grid ``P``. [N/m^2]
+    """
+    x = model.hull.x_m
+    wt = model.weights.reshape((-1,) + (1,) * sol.heave.ndim)
+    dadx = np.gradient(sol.a33, x, axis=0)
+    bstar = sol.b33 - sol.speed_m_s[None] * dadx
+    energy = np.sum(wt * bstar * np.abs(sol.v_rel) ** 2, axis=0)
+    k = sol.omega_rad_s**2 / model.g
+    we = np.maximum(np.abs(sol.omega_e_rad_s), 0.02 * np.sqrt(model.g / model.hull.lwl_m))
+    r = -k * np.cos(sol.heading_rad) / (2.0 * we) * energy
+    # waves from abaft the beam: the prefactor changes sign and diverges as omega_e -> 0
+    return np.where(np.cos(sol.heading_rad) < 0, r, 0.0)
+
+
+def draught_factor_fujii_takahashi(kt: ArrayLike) -> NDArray[np.float64]:
+    """Fujii & Takahashi's draught factor ``pi^2 I1^2(kT) / (pi^2 I1^2(kT) + K1^2(kT))``. [-]
+
+    Evaluated with exponentially scaled Bessel functions, so it is finite for any ``kT >= 0``
+    (0 at ``kT = 0``, 1 as ``kT -> inf``).
+    """
+    x = np.asarray(kt, dtype=float)
+    xs = np.maximum(x, 1e-12)
+    i1 = ive(1, xs)
+    k1 = kve(1, xs)
+    ratio = (k1 / (np.pi * np.maximum(i1, 1e-300))) ** 2 * np.exp(-4.0 * xs)
+    return np.where(x > 0, 1.0 / (1.0 + ratio), 0.0)
+
+
+def faltinsen_reflection(
+    hull: Hull,
+    speed_m_s: ArrayLike,
+    heading_rad: ArrayLike,
+    omega_rad_s: ArrayLike,
+    rho: float = RHO_WATER,
+    g: float = G,
+) -> NDArray[np.float64]:
+    """Short-wave (reflection) added resistance along the waterline, with draught factor. [N/m^2]
+
+    Parameters
+    ----------
+    hull
+        Hull (its waterline half-breadths ``b(x)`` are used).
+    speed_m_s, heading_rad, omega_rad_s
+        Broadcastable: speed [m/s], heading (pi head seas) [rad], wave frequency [rad/s].
+
+    Returns
+    -------
+    numpy.ndarray
+        ``R_r / zeta_a**2`` on the broadcast grid. [N/m^2]
+    """
+    u, beta, w0 = np.broadcast_arrays(
+        np.asarray(speed_m_s, float), np.asarray(heading_rad, float), np.asarray(omega_rad_s, float)
+    )
+    x = hull.x_m
+    b = hull.half_breadth_m
+    # segments of the port waterline
+    dx = np.diff(x)
+    dy = np.diff(b)
+    theta = np.arctan2(-dy, dx)  # > 0 where the waterline closes in going forward
+    dl = np.hypot(dx, dy)
+    ex = (slice(None),) + (None,) * u.ndim
+    th = theta[ex]
+    dlr = dl[ex]
+    bf = (np.pi - beta)[None]
+    speed_term = (2.0 * w0 * u / g)[None]
+    total = np.zeros(u.shape)
+    for mirror in (1.0, -1.0):  # port, then starboard (mirror image: b_F -> -b_F)
+        rel = th - mirror * bf
+        hit = np.sin(rel) > 0
+        fn = np.sin(rel) ** 2 + speed_term * (1.0 - np.cos(th) * np.cos(rel))
+        total += np.sum(np.where(hit, fn * np.sin(th) * dlr, 0.0), axis=0)
+    k = w0 * w0 / g
+    return 0.5 * rho * g * draught_factor_fujii_takahashi(k * hull.draught_design_m) * total
+
+
+def qtf_from_solution(model: StripModel, sol: MotionSolution) -> NDArray[np.float64]:
+    """Total QTF (motion + reflection) of a motion solution. [N/m^2]"""
+    return gerritsma_beukelman(model, sol) + faltinsen_reflection(
+        model.hull, sol.speed_m_s, sol.heading_rad, sol.omega_rad_s, rho=model.rho, g=model.g
+    )
+
+
+def added_resistance_qtf(
+    ship: ShipConfig,
+    speed_m_s: ArrayLike,
+    heading_rad: ArrayLike,
+    omega_rad_s: ArrayLike,
+    foils: bool,
+) -> NDArray[np.float64]:
+    """Added-resistance QTF ``R_aw / zeta_a**2`` on a (speed, heading, omega) grid.
+
+    Parameters
+    ----------
+    ship
+        Ship config.
+    speed_m_s, heading_rad, omega_rad_s
+        1-D arrays: speeds [m/s] (>= 0), relative headings (0 following, pi head) [rad], wave
+        frequencies [rad/s] (> 0).
+    foils
+        Motions with the foils deployed (True) or without (False).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(n_speed, n_heading, n_omega)``, mean longitudinal force opposing the motion per
+        wave amplitude squared. [N/m^2]
+    """
+    speed = np.atleast_1d(np.asarray(speed_m_s, float))
+    head = np.atleast_1d(np.asarray(heading_rad, float))
+    om = np.atleast_1d(np.asarray(omega_rad_s, float))
+    if foils and ship.foils is None:
+        raise UserInputError(f"{ship.name}: foils=True but the ship config has no 'foils' section")
+    model = ship_strip_model(ship)
+    sol = solve_motions(
+        model, speed[:, None, None], head[None, :, None], om[None, None, :], with_foils=foils
+    )
+    return np.broadcast_to(qtf_from_solution(model, sol), sol.heave.shape).copy()
+
+
+def liu_papanikolaou(
+    lpp_m: float,
+    beam_m: float,
+    draught_m: float,
+    cb: float,
+    speed_m_s: ArrayLike,
+    heading_rad: ArrayLike,
+    omega_rad_s: ArrayLike,
+    kyy: float = 0.25,
+    entrance_length_m: float | None = None,
+    run_length_m: float | None = None,
+    rho: float = RHO_WATER,
+    g: float = G,
+) -> NDArray[np.float64]:
+    """Semi-empirical added resistance of Liu & Papanikolaou (2020), even keel. [N/m^2]
+
+    Parameters
+    ----------
+    lpp_m, beam_m, draught_m
+        Main dimensions. [m]
+    cb
+        Block coefficient. [-]
+    speed_m_s, heading_rad, omega_rad_s
+        Broadcastable: speed [m/s], heading in *our* convention (pi head seas; the formula's
+        ``alpha = pi - beta``) [rad], wave frequency [rad/s].
+    kyy
+        Pitch radius of gyration / Lpp. [-]
+    entrance_length_m, run_length_m
+        Lengths of entrance and run; default the general-cargo regressions of Kim, Esmailian &
+        Steen (2022): ``L_E/L = 1.049 - 1.061 CB``, ``L_R/L = 0.6952 - 0.6722 CB``. [m]
+
+    Returns
+    -------
+    numpy.ndarray
+        ``R_aw / zeta_a**2``. [N/m^2]
+
+    Raises
+    ------
+    NotImplementedPhysicsError
+        For headings aft of beam (``beta < pi/2``): the two public codes of the formula disagree
+        on its following-sea end point (see docs/seakeeping.md).
+    """
+    u, beta, w0 = np.broadcast_arrays(
+        np.asarray(speed_m_s, float), np.asarray(heading_rad, float), np.asarray(omega_rad_s, float)
+    )
+    alpha = np.pi - beta
+    if np.any(alpha > 0.5 * np.pi + 1e-9):
+        raise NotImplementedPhysicsError(
+            "liu_papanikolaou: motion part implemented from head to beam seas only (beta >= 90 deg)"
+        )
+    L, B, T = lpp_m, beam_m, draught_m
+    fr = u / np.sqrt(g * L)
+    lam = 2.0 * np.pi * g / (w0 * w0)
+    ca = np.cos(alpha)
+    # motion part
+    a1 = (
+        60.3
+        * cb**1.34
+        * (4.0 * kyy) ** 2
+        * (0.87 / cb) ** ((1.0 + fr) * ca)
+        / np.log(B / T)
+        * (1.0 + 2.0 * ca)
+        / 3.0
+    )
+    a2 = np.where(fr < 0.12, 0.0072 + 0.1676 * fr, fr**1.5 * np.exp(-3.5 * fr))
+    a3 = 1.0
+    wbar = (
+        2.142
+        * kyy ** (1.0 / 3.0)
+        * np.sqrt(L / lam)
+        * (cb / 0.65) ** 0.17
+        * (1.0 - (0.111 / cb) * (np.log(B / T) - np.log(2.75)))
+        * ((-1.377 * fr**2 + 1.157 * fr) * np.abs(ca) + 0.618 * (13.0 + np.cos(2 * alpha)) / 14.0)
+    )
+    low = wbar < 1.0
+    b1 = np.where(low, 11.0, -8.5)
+    d1 = np.where(low, 566.0 * (L * cb / B) ** -2.66, -566.0 * (L / B) ** -2.66 * 4.0)
+    ws = np.maximum(wbar, 1e-12)
+    r_m = 4.0 * a1 * a2 * a3 * ws**b1 * np.exp((b1 / d1) * (1.0 - ws**d1))
+    r_m = np.where(wbar > 0, r_m, 0.0) * rho * g * B * B / L
+    # reflection part
+    le = (1.049 - 1.061 * cb) * L if entrance_length_m is None else entrance_length_m
+    lr = (0.6952 - 0.6722 * cb) * L if run_length_m is None else run_length_m
+    e1 = np.arctan(0.495 * B / le)
+    e2 = np.arctan(0.495 * B / lr)
+    om_u = 2.0 * w0 * u / g
+    fa = np.where(alpha <= e1, ca, 0.0)
+    fac = (0.87 / cb) ** ((1.0 + 4.0 * np.sqrt(fr)) * fa)
+
+    def r_term(e: float, angle: NDArray) -> NDArray:
+        return np.sin(angle) ** 2 + om_u * (ca - np.cos(e) * np.cos(angle))
+
+    r1 = np.where(alpha <= np.pi - e1, r_term(e1, e1 + alpha) * fac, 0.0)
+    r2 = np.where(alpha <= e1, r_term(e1, e1 - alpha) * fac, 0.0)
+    r3 = np.where(alpha >= e2, -r_term(e2, e2 - alpha), 0.0)
+    r4 = np.where(alpha >= np.pi - e2, -r_term(e2, e2 + alpha), 0.0)
+    t_run = T * (
+        (4.0 + np.sqrt(np.abs(ca))) / 5.0 if cb <= 0.75 else (2.0 + np.sqrt(np.abs(ca))) / 3.0
+    )
+
+    def alpha_t(tstar: float | NDArray) -> NDArray:
+        v = 1.0 - np.exp(-4.0 * np.pi * tstar * (1.0 / lam - 1.0 / (2.5 * L)))
+        return np.where(lam / L <= 2.5, v, 0.0)
+
+    r_r = (2.25 / 4.0) * (alpha_t(T) * (r1 + r2) + alpha_t(t_run) * (r3 + r4))
+    return r_m + r_r * rho * g * B

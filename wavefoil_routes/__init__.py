@@ -9,6 +9,7 @@ from __future__ import annotations
 from importlib.metadata import PackageNotFoundError, version
 
 from .config import load_routes, load_ship, load_study
+from .study import StudyResults, override_study, read_results, run_study
 
 try:
     __version__ = version("wavefoil-routes")
@@ -16,3 +17,4 @@ except PackageNotFoundError:  # pragma: no cover - running from a source tree
     __version__ = "0.0.0+unknown"
 
 __all__ = ["__version__", "load_ship", "load_study", "load_routes"]
+__all__ += ["run_study", "override_study", "read_results", "StudyResults"]

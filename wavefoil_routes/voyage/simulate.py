@@ -59,6 +59,7 @@ __all__ = [
     "VoyageBatch",
     "UnitResult",
     "relative_wave_heading",
+    "table_speed_nodes",
     "stream_key",
     "draw_start_times",
     "march",
@@ -343,6 +344,60 @@ class VoyageBatch:
     n_steps: np.ndarray
 
 
+def table_speed_nodes(tables: Any) -> np.ndarray | None:
+    """Speed nodes of tables that interpolate linearly in speed between them, if known. [m/s]
+
+    Read from ``tables.speed_nodes_m_s`` or from the ``speed_kn`` coordinate of ``tables.ds``
+    (:class:`~wavefoil_routes.tables.lookup.PerformanceTables`, multilinear on its nodes).
+    """
+    nodes = getattr(tables, "speed_nodes_m_s", None)
+    if nodes is None:
+        ds = getattr(tables, "ds", None)
+        if ds is not None and "speed_kn" in getattr(ds, "coords", {}):
+            from ..constants import KNOT
+
+            nodes = np.asarray(ds["speed_kn"].values, dtype=float) * KNOT
+    if nodes is None:
+        return None
+    nodes = np.asarray(nodes, dtype=float)
+    if nodes.ndim != 1 or nodes.size < 2 or np.any(np.diff(nodes) <= 0):
+        return None
+    return nodes
+
+
+def _interp_rows(nodes: np.ndarray, values: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Row-wise linear interpolation: values (m, k) on ``nodes`` (k,), at v (m,)."""
+    x = np.clip(v, nodes[0], nodes[-1])
+    i = np.clip(np.searchsorted(nodes, x, side="right") - 1, 0, nodes.size - 2)
+    w = (x - nodes[i]) / (nodes[i + 1] - nodes[i])
+    r = np.arange(values.shape[0])
+    return values[r, i] * (1.0 - w) + values[r, i + 1] * w
+
+
+class _SpeedProfiles:
+    """Table values of one time step as functions of speed, for every voyage of the step.
+
+    With speed nodes (tables linear in speed between them) the tables are looked up once per
+    thrust model at (voyage, speed node) and interpolated in speed afterwards: the same numbers
+    as a direct look-up, without a table look-up inside every root-finder iteration.
+    """
+
+    def __init__(self, tables, models, hs, tp, beta, nodes):
+        self.tables, self.hs, self.tp, self.beta, self.nodes = tables, hs, tp, beta, nodes
+        self.at_nodes = None
+        if nodes is not None:
+            col = (hs[:, None], tp[:, None], beta[:, None], nodes[None, :])
+            self.at_nodes = {m: tables.lookup(*col, m) for m in models}
+
+    def get(self, name: str, v: np.ndarray, model: str) -> np.ndarray:
+        if self.at_nodes is None:
+            return np.asarray(
+                self.tables.lookup(self.hs, self.tp, self.beta, v, model)[name], dtype=float
+            )
+        vals = np.asarray(self.at_nodes[model][name], dtype=float)
+        return _interp_rows(self.nodes, vals, v)
+
+
 def _sea_state_si(sea: Mapping[str, np.ndarray], n: int) -> dict[str, np.ndarray]:
     """Hindcast fields as float arrays, directions converted from degrees to radians."""
     missing = [k for k in SEA_STATE_FIELDS if k not in sea]
@@ -415,6 +470,7 @@ def march(
     t_em = np.zeros((nv, n))
     max_dt_total = None
     model0 = models[0]  # the ship without foils does not depend on the thrust model
+    nodes = table_speed_nodes(tables)
 
     while active.any():
         idx = np.flatnonzero(active)
@@ -436,9 +492,10 @@ def march(
             hs, tp, m = sea["hs"], sea["tp"], idx.size
         beta = relative_wave_heading(course, sea["wave_dir_from"])
         ws, wd = sea["wind_speed"], sea["wind_dir_from"]
+        prof = _SpeedProfiles(tables, models, hs, tp, beta, nodes)
 
-        def resistance_no_foils(v, hs=hs, tp=tp, beta=beta, course=course, ws=ws, wd=wd):  # noqa: B008
-            wave = tables.lookup(hs, tp, beta, v, model0)["added_resistance_n"]
+        def resistance_no_foils(v, prof=prof, course=course, ws=ws, wd=wd):
+            wave = prof.get("added_resistance_n", v, model0)
             return physics.calm_resistance(v) + physics.wind_resistance(v, course, ws, wd) + wave
 
         v = physics.speed_for_power(
@@ -460,18 +517,22 @@ def march(
         last = v * rules.time_step_s >= remaining
         dt = np.where(last, remaining / v, rules.time_step_s)
 
-        r_calm = physics.calm_resistance(v)
-        r_wind = physics.wind_resistance(v, course, ws, wd)
-        looked = {mdl: tables.lookup(hs, tp, beta, v, mdl) for mdl in models}
+        # The foil ship differs from the ship without foils only in the wave added resistance
+        # and the thrust. Its power is taken as P_B minus the difference, which is Eq. 1 at the
+        # exact speed root and free of the root finder's tolerance (so "deploying would not
+        # lower the power" is decided on the physics, not on rounding).
+        d_wave = prof.get("added_resistance_n", v, model0)
+        d_wave_f = prof.get("added_resistance_foils_n", v, model0)
+        emerged = prof.get("emerged_time_frac", v, model0)
+        thrusts = {mdl: prof.get("foil_thrust_n", v, mdl) for mdl in models}
         e_nf[idx] += p_b * dt
         for k, var in enumerate(variants):
-            d = looked[var.thrust_model]
-            thrust = 0.0 if var.zero_thrust else np.asarray(d["foil_thrust_n"], dtype=float)
-            r_f = r_calm + r_wind + np.asarray(d["added_resistance_foils_n"], dtype=float) - thrust
-            p_dep = np.maximum(r_f, 0.0) * v / eta
-            retract = (hs > rules.retraction_hs_m) | (p_dep >= p_b)
+            thrust = 0.0 if var.zero_thrust else thrusts[var.thrust_model]
+            gain = (d_wave - d_wave_f + thrust) * v
+            p_dep = np.maximum(p_b - gain / eta, 0.0)
+            retract = (hs > rules.retraction_hs_m) | (gain <= 0.0)
             p_f = np.where(retract, p_b, p_dep)
-            em = np.where(retract, 0.0, np.asarray(d["emerged_time_frac"], dtype=float))
+            em = np.where(retract, 0.0, emerged)
             e_f[k, idx] += p_f * dt
             t_ret[k, idx] += np.where(retract, dt, 0.0)
             t_em[k, idx] += em * dt

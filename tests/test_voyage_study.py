@@ -1,0 +1,311 @@
+"""Whole studies on hindcasts written by the test: calm water, a constant sea state, seeds, jobs.
+
+The hindcasts are small ERA5-layout netCDF files (swh, pp1d, mwd, u10, v10) covering both routes
+of the route study; the performance tables are real :class:`PerformanceTables` built from
+constant values. Expected numbers are computed by hand in the tests from the ship's calm-water
+and wind models (scipy.optimize.brentq on Eqs. 1-2), independently of the marching code.
+
+Helpers here are also used by tests/test_cli_study.py, test_output.py and test_dask_backend.py.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import xarray as xr
+import yaml
+from scipy.optimize import brentq
+
+from wavefoil_routes.config import load_routes, load_ship
+from wavefoil_routes.constants import KNOT, NAUTICAL_MILE
+from wavefoil_routes.ship.resistance import calm_water_resistance
+from wavefoil_routes.ship.wind import wind_resistance
+from wavefoil_routes.study import load_study, override_study, run_study
+from wavefoil_routes.tables.lookup import PerformanceTables
+from wavefoil_routes.voyage.route import Route
+
+REPO = Path(__file__).resolve().parents[1]
+SHIP_YAML = REPO / "configs" / "ship" / "general_cargo.yaml"
+ROUTES_YAML = REPO / "configs" / "routes.yaml"
+
+
+def write_hindcast(
+    path: Path,
+    hs=0.0,
+    tp=8.0,
+    wave_from=0.0,
+    u10=0.0,
+    v10=0.0,
+    start="2000-01-01",
+    end="2000-03-20",
+    freq="6h",
+) -> Path:
+    """A gridded ERA5-layout hindcast over both routes (40-66 N, 26 W-0 E, 2 deg).
+
+    Each field is a constant, or a callable f(time, lat, lon) of broadcast numpy arrays.
+    """
+    time = pd.date_range(start, end, freq=freq).values
+    lat = np.arange(66.0, 39.0, -2.0)  # north to south, as ERA5
+    lon = np.arange(-26.0, 1.0, 2.0)
+    T, LA, LO = np.meshgrid(time, lat, lon, indexing="ij")
+
+    def field(v):
+        if callable(v):
+            return np.asarray(v(T, LA, LO), dtype=np.float32)
+        return np.full(T.shape, v, dtype=np.float32)
+
+    dims = ("time", "latitude", "longitude")
+    ds = xr.Dataset(
+        {
+            "swh": (dims, field(hs), {"units": "m"}),
+            "pp1d": (dims, field(tp), {"units": "s"}),
+            "mwd": (dims, field(wave_from), {"units": "degree true"}),
+            "u10": (dims, field(u10), {"units": "m s**-1"}),
+            "v10": (dims, field(v10), {"units": "m s**-1"}),
+        },
+        coords={"time": time, "latitude": lat, "longitude": lon},
+    )
+    ds.to_netcdf(path)
+    return path
+
+
+def constant_tables(r_hs2=0.0, rf_hs2=0.0, thrust=0.0, emerged=0.0) -> PerformanceTables:
+    """Real PerformanceTables with constant values on a coarse grid (0-8 m, 3-22 s, 0-18 kn).
+
+    ``r_hs2``/``rf_hs2`` are the added resistance per Hs^2 without/with foils [N/m^2], ``thrust``
+    the foil thrust [N] (both thrust models), ``emerged`` the emerged time fraction [-].
+    """
+    hs, tp = np.array([0.0, 8.0]), np.array([3.0, 22.0])
+    hd, spd = np.array([0.0, 180.0]), np.array([0.0, 18.0])
+    d4 = ("hs_m", "tp_s", "heading_deg", "speed_kn")
+    s4 = (2, 2, 2, 2)
+    ds = xr.Dataset(
+        {
+            "foil_thrust_n": (("thrust_model", *d4), np.full((2, *s4), float(thrust))),
+            "emerged_time_frac": (d4, np.full(s4, float(emerged))),
+            "added_resistance_per_hs2": (d4[1:], np.full(s4[1:], float(r_hs2))),
+            "added_resistance_foils_per_hs2": (d4[1:], np.full(s4[1:], float(rf_hs2))),
+        },
+        coords={
+            "thrust_model": ["quasi-static", "leishman-beddoes"],
+            "hs_m": hs,
+            "tp_s": tp,
+            "heading_deg": hd,
+            "speed_kn": spd,
+        },
+    )
+    return PerformanceTables(ds, "constant test tables")
+
+
+def write_study(
+    folder: Path,
+    hindcast: str,
+    *,
+    routes=(("A", ["forward", "reverse"]),),
+    powers=(2150.0,),
+    n_voyages=6,
+    window=("2000-01-01T00:00:00", "2000-03-01T00:00:00"),
+    **extra,
+) -> Path:
+    """A study YAML in ``folder`` using the repository's ship and routes."""
+    data = {
+        "kind": "study",
+        "name": "test",
+        "ship": str(SHIP_YAML),
+        "routes_file": str(ROUTES_YAML),
+        "routes": [{"route": r, "directions": list(d)} for r, d in routes],
+        "brake_power_kw": list(powers),
+        "n_voyages": n_voyages,
+        "window": {"start": window[0], "end": window[1]},
+        "seed": 11,
+        "thrust_models": ["leishman-beddoes"],
+        "hindcast": {"files": [str(hindcast)]},
+        **extra,
+    }
+    path = folder / "study.yaml"
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    return path
+
+
+@pytest.fixture(scope="module")
+def calm_hindcast(tmp_path_factory) -> Path:
+    return write_hindcast(tmp_path_factory.mktemp("calm") / "calm.nc")
+
+
+def _ship():
+    return load_ship(SHIP_YAML)
+
+
+def _speed(p_w, extra_n=0.0, course=0.0, wind=0.0, wind_from=0.0):
+    """Hand solution of P_B eta_D eta_S = (R_T + dR_wind + dR) V (brentq)."""
+    ship = _ship()
+    eta = ship.propulsion.eta_d * ship.propulsion.eta_s
+
+    def f(v):
+        r = calm_water_resistance(ship, np.array([v]))[0]
+        r += wind_resistance(ship, np.array([v]), course, wind, np.radians(wind_from))[0]
+        return (r + extra_n) * v - p_w * eta
+
+    return brentq(f, 0.1, 9.0, xtol=1e-10)
+
+
+def test_calm_hindcast_zero_saving_same_speed(calm_hindcast, tmp_path):
+    """Calm sea and air: saving 0, every voyage at the calm-water speed, duration = L / V.
+
+    The speed includes the ship's own air drag (Eq. 3 applied with the apparent wind, the
+    ship config's default), so at 2150 kW it is a little below the 14 kn of the route study's
+    Hollenbach curve; without the air drag it is the 14 kn (within 0.3 kn).
+    """
+    study = load_study(write_study(tmp_path, calm_hindcast))
+    # No foil thrust in calm water (no motions); the added resistances scale with Hs^2 = 0.
+    res = run_study(study, tables=constant_tables(1e3, 5e2, 0.0))
+    v = _speed(2150e3)
+    length = Route.from_config(load_routes(ROUTES_YAML).routes["A"]).length_m
+    voy = res.voyages
+    assert len(voy) == 2 * 6
+    np.testing.assert_allclose(voy["saving_pct"], 0.0, atol=1e-9)
+    np.testing.assert_allclose(voy["mean_speed_kn"], v / KNOT, rtol=1e-6)
+    np.testing.assert_allclose(voy["duration_h"], length / v / 3600, rtol=1e-6)
+    np.testing.assert_allclose(voy["distance_nm"], length / NAUTICAL_MILE, rtol=1e-9)
+    np.testing.assert_allclose(voy["energy_no_foils_kwh"], 2150 * length / v / 3600, rtol=1e-6)
+    # Calm water: deploying foils lowers nothing, so they stay retracted (never out of water).
+    np.testing.assert_allclose(voy["retracted_time_pct"], 100.0)
+    np.testing.assert_allclose(voy["emerged_time_pct"], 0.0)
+    s = res.summary
+    assert (s["n_voyages"] == 6).all() and (s["n_aborted"] == 0).all()
+    np.testing.assert_allclose(s["mean_saving_pct"], 0.0, atol=1e-9)
+    # Own air drag: v is below the Hollenbach-only speed, which is the paper's 14 kn.
+    ship = _ship()
+    eta = ship.propulsion.eta_d * ship.propulsion.eta_s
+    v0 = brentq(lambda x: calm_water_resistance(ship, x) * x - 2150e3 * eta, 1, 9)
+    assert v < v0
+    assert abs(v0 / KNOT - 14.0) < 0.3
+
+
+def test_constant_sea_state_equals_hand_computation(tmp_path):
+    """Hs 3 m, Tp 9 s, head seas on route A forward, no wind; constant tables.
+
+    By hand: V from P_B eta = (R_T + R_air(V) + c Hs^2) V; the foil ship needs
+    (R_T + R_air + c_f Hs^2 - T) V / eta; saving = 1 - that / P_B, for every voyage.
+    """
+    hc = write_hindcast(tmp_path / "sea.nc", hs=3.0, tp=9.0)
+    study = load_study(write_study(tmp_path, hc, routes=(("A", ["forward"]),), n_voyages=4))
+    c, cf, thrust, em = 4000.0, 2500.0, 15e3, 0.02
+    res = run_study(study, tables=constant_tables(c, cf, thrust, em))
+    # The voyage's course changes along the great circle, but with no wind and heading-free
+    # tables the heading does not matter.
+    ship = _ship()
+    eta = ship.propulsion.eta_d * ship.propulsion.eta_s
+    v = _speed(2150e3, extra_n=c * 9.0)
+    r_air = wind_resistance(ship, np.array([v]), 0.0, 0.0, 0.0)[0]
+    p_f = (calm_water_resistance(ship, np.array([v]))[0] + r_air + cf * 9.0 - thrust) * v / eta
+    saving = 100 * (1 - p_f / 2150e3)
+    voy = res.voyages
+    np.testing.assert_allclose(voy["mean_speed_kn"], v / KNOT, rtol=1e-6)
+    np.testing.assert_allclose(voy["saving_pct"], saving, rtol=1e-6)
+    np.testing.assert_allclose(voy["emerged_time_pct"], 100 * em, rtol=1e-6)
+    np.testing.assert_allclose(voy["retracted_time_pct"], 0.0)
+    fuel = voy["energy_no_foils_kwh"] * 190.0 * 1e-6  # default SFOC 190 g/kWh
+    np.testing.assert_allclose(voy["fuel_no_foils_t"], fuel, rtol=1e-12)
+    np.testing.assert_allclose(voy["co2_foils_t"], voy["fuel_foils_t"] * 3.206, rtol=1e-12)
+    np.testing.assert_allclose(res.summary["mean_saving_pct"], saving, rtol=1e-6)
+
+
+def test_retraction_above_6m_same_power(tmp_path):
+    """Hs 6.5 m everywhere: foils retracted all the time, the foil ship uses the same power."""
+    hc = write_hindcast(tmp_path / "rough.nc", hs=6.5, tp=11.0)
+    study = load_study(write_study(tmp_path, hc, routes=(("B", ["forward"]),), n_voyages=3))
+    res = run_study(study, tables=constant_tables(500.0, 200.0, 50e3))
+    voy = res.voyages
+    np.testing.assert_allclose(voy["energy_foils_kwh"], voy["energy_no_foils_kwh"], rtol=1e-12)
+    np.testing.assert_allclose(voy["retracted_time_pct"], 100.0)
+    assert (res.summary["mean_saving_pct"] == 0).all()
+
+
+def test_abort_above_8m_replaced_and_counted(tmp_path):
+    """Hs 9 m in the first half of January 2000: voyages meeting it are redrawn and counted.
+
+    Every completed voyage must have sailed entirely outside the storm, and the number of aborts
+    reported per cell is the sum of the per-voyage counts.
+    """
+    storm_end = np.datetime64("2000-01-16")
+
+    def hs(t, lat, lon):
+        return np.where(t < storm_end, 9.0, 1.0)
+
+    hc = write_hindcast(tmp_path / "storm.nc", hs=hs, tp=8.0, freq="1h")
+    path = write_study(tmp_path, hc, routes=(("B", ["forward"]),), n_voyages=20)
+    study = override_study(load_study(path), max_attempts_factor=10)
+    res = run_study(study, tables=constant_tables(300.0, 200.0, 1e4))
+    voy = res.voyages
+    starts = voy["start_time_utc"].to_numpy()
+    # The last sample before a start at >= storm_end - 1 h could still touch the storm (hourly
+    # data, linear in time), so completed voyages start no earlier than that.
+    assert (starts >= storm_end - np.timedelta64(1, "h")).all()
+    n_ab = int(res.summary["n_aborted"].iloc[0])
+    assert n_ab == int(voy["n_aborted_before"].sum())
+    # About a quarter of the window (15 of 60 days) is stormy: with 20 voyages, expect ~ 7.
+    assert n_ab > 0
+
+
+def test_same_seed_same_results_whatever_jobs_and_chunks(calm_hindcast, tmp_path):
+    """One job vs two jobs (and other chunk sizes) give identical tables; a new seed differs."""
+    hc = write_hindcast(
+        tmp_path / "var.nc",
+        hs=lambda t, la, lo: 1.5 + np.sin((t - t.min()).astype(float) / 3e14 + la / 7.0),
+        tp=9.0,
+        wave_from=lambda t, la, lo: (t - t.min()).astype(float) / 1e13 % 360.0,
+        u10=5.0,
+    )
+    study = load_study(
+        write_study(tmp_path, hc, routes=(("A", ["forward"]), ("B", ["reverse"])), n_voyages=6)
+    )
+    tabs = constant_tables(2000.0, 1200.0, 8e3, 0.01)
+    a = run_study(study, tables=tabs, n_jobs=1)
+    b = run_study(study, tables=tabs, n_jobs=2, chunk_voyages=4)
+    for name, df in a.tables().items():
+        pd.testing.assert_frame_equal(df, b.tables()[name], check_exact=True, obj=name)
+    c = run_study(override_study(study, seed=12), tables=tabs)
+    assert not np.array_equal(
+        a.voyages["start_time_utc"].to_numpy(), c.voyages["start_time_utc"].to_numpy()
+    )
+    # The first k voyages of an n-voyage study are the k-voyage study (nested draws).
+    d = run_study(override_study(study, n_voyages=3), tables=tabs)
+    first = a.voyages[a.voyages["voyage"] < 3].reset_index(drop=True)
+    pd.testing.assert_frame_equal(first, d.voyages, check_exact=True)
+
+
+def test_zero_thrust_and_both_thrust_models(tmp_path):
+    """Study options: model 1 and model 2 cells and their zero-thrust twins share the voyages.
+
+    With thrust 20 kN (model 2) and the same value for model 1, the zero-thrust cells save only
+    the damping part (c - c_f) Hs^2, computed by hand.
+    """
+    hc = write_hindcast(tmp_path / "sea.nc", hs=2.0, tp=8.0)
+    path = write_study(
+        tmp_path,
+        hc,
+        routes=(("B", ["forward"]),),
+        n_voyages=3,
+        thrust_models=["quasi-static", "leishman-beddoes"],
+        zero_thrust_variant=True,
+    )
+    c, cf = 3000.0, 2000.0
+    res = run_study(load_study(path), tables=constant_tables(c, cf, 20e3))
+    s = res.summary.set_index(["thrust_model", "zero_thrust"])
+    assert len(s) == 4
+    ship = _ship()
+    eta = ship.propulsion.eta_d * ship.propulsion.eta_s
+    v = _speed(2150e3, extra_n=c * 4.0)
+    p0 = 2150e3 - (c - cf) * 4.0 * v / eta
+    np.testing.assert_allclose(s["mean_saving_pct"].xs(True, level=1), 100 * (1 - p0 / 2150e3))
+    assert (s["mean_saving_pct"].xs(False, level=1) > s["mean_saving_pct"].xs(True, level=1)).all()
+    assert (
+        res.voyages.groupby(["thrust_model", "zero_thrust"])["start_time_utc"]
+        .apply(tuple)
+        .nunique()
+        == 1
+    )

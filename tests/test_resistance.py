@@ -298,3 +298,16 @@ def test_table_method_through_ship_config(configs, tmp_path):
     np.testing.assert_allclose(
         calm_water_resistance(tab_ship, v_mid), calm_water_resistance(ship, v_mid), rtol=2e-3
     )
+
+
+def test_speed_for_power_nan_resistance_gives_nan_elsewhere_converges():
+    """An element whose resistance is NaN comes back NaN without spoiling the others."""
+    mask = np.array([False, True, False])
+
+    def res(x):
+        return np.where(mask, np.nan, 1000.0 * x**2)
+
+    p = np.array([1e5, 1e5, 4e5])
+    v = speed_for_power(p, res, 0.6, 0.97)
+    assert np.isnan(v[1])
+    np.testing.assert_allclose(v[[0, 2]], np.cbrt(p[[0, 2]] * 0.582 / 1000.0), rtol=1e-9)

@@ -687,12 +687,15 @@ def speed_for_power(
     v_max_m_s: float = 15.0,
     *,
     xtol_m_s: float = 1e-7,
+    rtol_power: float = 1e-10,
     max_iter: int = 100,
 ) -> np.ndarray:
     """Speed at which a brake power balances a resistance: solve R(V) V / (eta_D eta_S) = P_B.
 
-    Vectorised bracketing root finder (regula falsi with the Illinois modification, which
-    converges superlinearly and never leaves the bracket [0, ``v_max_m_s``]).
+    Vectorised bracketing root finder on [0, ``v_max_m_s``]: regula falsi with the Illinois
+    modification applied to cbrt(P_B(V)) - cbrt(P_target), which is nearly linear in V (exactly
+    so for R ~ V^2), so a few calls of ``resistance_fn`` suffice. The iterate never leaves the
+    bracket, so convergence is guaranteed for a continuous resistance.
 
     Parameters
     ----------
@@ -705,9 +708,11 @@ def speed_for_power(
     eta_d, eta_s : array_like
         Propulsive and transmission efficiency, broadcastable against ``brake_power_w``. [-]
     v_max_m_s : float
-        Upper end of the search bracket. [m/s]
+        Upper end of the search bracket; ``resistance_fn`` must accept it. [m/s]
     xtol_m_s : float
-        Absolute tolerance on the speed. [m/s]
+        An element has converged when its bracket is this narrow... [m/s]
+    rtol_power : float
+        ...or when P_B at the iterate is within this fraction of the target. [-]
     max_iter : int
         Iteration limit; a :class:`~wavefoil_routes.errors.ModelError` if it is reached.
 
@@ -734,52 +739,55 @@ def speed_for_power(
     if not v_max_m_s > 0:
         raise UserInputError(f"speed_for_power: v_max_m_s must be > 0 (got {v_max_m_s})")
     shape = p.shape
+    p_cbrt = np.cbrt(p)
 
-    def f(v: np.ndarray) -> np.ndarray:
+    def power(v: np.ndarray) -> np.ndarray:
         r = np.asarray(resistance_fn(v), dtype=float)
         if r.shape != shape:
             r = np.broadcast_to(r, shape)
-        return r * v / (ed * es) - p
+        return r * v / (ed * es)
 
     lo = np.zeros(shape)
     hi = np.full(shape, float(v_max_m_s))
-    f_lo = -p.copy()  # P_B(0) = 0
-    f_hi = f(hi)
+    g_lo = -p_cbrt  # P_B(0) = 0
+    p_hi = power(hi)
+    g_hi = np.cbrt(p_hi) - p_cbrt
 
     out = np.full(shape, np.nan)
     out[p == 0] = 0.0
-    active = (p > 0) & (f_hi >= 0) & np.isfinite(f_hi)
-    out[active & (f_hi == 0)] = v_max_m_s
-    active &= f_hi != 0
+    active = (p > 0) & np.isfinite(p_hi) & (p_hi >= p)
+    at_max = active & (np.abs(p_hi - p) <= rtol_power * p)
+    out[at_max] = v_max_m_s
+    active &= ~at_max
 
-    side = np.zeros(shape, dtype=np.int8)  # which end was kept last (Illinois halving)
+    side = np.zeros(shape, dtype=np.int8)  # +1: hi was moved last, -1: lo was moved last
     for _ in range(max_iter):
         if not active.any():
             break
-        width = hi - lo
-        x = hi - f_hi * width / (f_hi - f_lo)
+        x = hi - g_hi * (hi - lo) / (g_hi - g_lo)
         # Fall back to bisection where the secant step is not strictly inside the bracket.
         bad = ~np.isfinite(x) | (x <= lo) | (x >= hi)
-        x = np.where(bad, 0.5 * (lo + hi), x)
-        x = np.where(active, x, 0.5 * (lo + hi))
-        fx = f(x)
-        nan = active & ~np.isfinite(fx)
-        if nan.any():
-            out[nan] = np.nan
-            active &= ~nan
-        pos = active & (fx > 0)
-        neg = active & (fx <= 0)
-        # Root in [lo, x]: move hi; if hi was kept twice, halve f_lo (Illinois).
+        x = np.where(bad | ~active, 0.5 * (lo + hi), x)
+        px = power(x)
+        gx = np.cbrt(px) - p_cbrt
+        nan = active & ~np.isfinite(px)
+        out[nan] = np.nan
+        active &= ~nan
+        pos = active & (gx > 0)
+        neg = active & (gx <= 0)
+        # Illinois: halve the value at the end that is kept for the second time in a row.
+        g_lo = np.where(pos & (side == 1), 0.5 * g_lo, g_lo)
+        g_hi = np.where(neg & (side == -1), 0.5 * g_hi, g_hi)
         hi = np.where(pos, x, hi)
-        f_hi = np.where(pos, fx, f_hi)
-        f_lo = np.where(pos & (side == 1), 0.5 * f_lo, f_lo)
+        g_hi = np.where(pos, gx, g_hi)
         lo = np.where(neg, x, lo)
-        f_lo = np.where(neg, fx, f_lo)
-        f_hi = np.where(neg & (side == -1), 0.5 * f_hi, f_hi)
+        g_lo = np.where(neg, gx, g_lo)
         side = np.where(pos, 1, np.where(neg, -1, side)).astype(np.int8)
-        done = active & ((hi - lo) <= xtol_m_s) | (active & (fx == 0))
-        out[done] = np.where(fx[done] == 0, x[done], 0.5 * (lo[done] + hi[done]))
-        active &= ~done
+        hit = active & (np.abs(px - p) <= rtol_power * p)
+        narrow = active & ~hit & ((hi - lo) <= xtol_m_s)
+        out[hit] = x[hit]
+        out[narrow] = 0.5 * (lo[narrow] + hi[narrow])
+        active &= ~(hit | narrow)
     if active.any():
         raise ModelError(
             f"speed_for_power: no convergence in {max_iter} iterations for "

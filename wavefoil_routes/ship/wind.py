@@ -53,6 +53,11 @@ _BLENDERMANN_FILE = "blendermann1994_parameters.csv"
 _ITTC_FILE = "ittc2021_cx_by_ship_type.csv"
 
 
+def _fold(angle_rad: ArrayLike) -> np.ndarray:
+    """|angle| wrapped to [0, pi]. [rad]"""
+    return np.abs(np.pi - np.mod(np.pi - np.asarray(angle_rad, dtype=float), 2.0 * np.pi))
+
+
 def _slug(text: str) -> str:
     return re.sub(r"[^a-z0-9]+", "_", text.lower()).strip("_")
 
@@ -137,7 +142,7 @@ def blendermann_cx(
     CDl_AF the bow value for |beta| <= 90 deg and the stern value beyond. The curve depends on
     A_F/A_L, so it is evaluated with the ship's own areas.
     """
-    b = np.abs(np.angle(np.exp(1j * np.asarray(beta_rad, dtype=float))))  # fold to [0, pi]
+    b = _fold(beta_rad)
     cdl_af = np.where(b <= 0.5 * np.pi, cdl_af_bow, cdl_af_stern)
     cdl = cdl_af * front_area_m2 / side_area_m2
     denom = 1.0 - 0.5 * delta * (1.0 - cdl / cdt) * np.sin(2.0 * b) ** 2
@@ -162,7 +167,7 @@ class CxCurve:
 
     def __call__(self, beta_rad: ArrayLike) -> np.ndarray:
         """C_X at the given apparent wind angles, same shape. [rad] -> [-]"""
-        b = np.abs(np.angle(np.exp(1j * np.asarray(beta_rad, dtype=float))))
+        b = _fold(beta_rad)
         return self._fn(b)
 
 
@@ -260,9 +265,8 @@ def apparent_wind(
     v_a = -w * np.cos(th) - v * np.cos(c)  # north component
     speed = np.hypot(u_a, v_a)
     dir_from = np.arctan2(-u_a, -v_a)
-    beta = np.angle(np.exp(1j * (dir_from - c)))
+    beta = np.pi - np.mod(np.pi - (dir_from - c), 2.0 * np.pi)  # wrap to (-pi, pi]
     beta = np.where(speed > 0, beta, 0.0)
-    beta = np.where(beta <= -np.pi, np.pi, beta)
     return speed, beta
 
 

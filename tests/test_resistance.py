@@ -12,6 +12,7 @@ from wavefoil_routes.ship.resistance import (
     TabulatedResistance,
     brake_power,
     calm_water_resistance,
+    calm_water_speed_limit,
     correlation_allowance_vienna,
     froude_length,
     hollenbach,
@@ -298,6 +299,8 @@ def test_table_method_through_ship_config(configs, tmp_path):
     np.testing.assert_allclose(
         calm_water_resistance(tab_ship, v_mid), calm_water_resistance(ship, v_mid), rtol=2e-3
     )
+    assert calm_water_speed_limit(tab_ship) == pytest.approx(18 * KNOT)
+    assert calm_water_speed_limit(ship) == np.inf
 
 
 def test_speed_for_power_nan_resistance_gives_nan_elsewhere_converges():

@@ -49,6 +49,7 @@ __all__ = [
     "hollenbach",
     "TabulatedResistance",
     "calm_water_resistance",
+    "calm_water_speed_limit",
     "hollenbach_block_coefficient",
     "brake_power",
     "speed_for_power",
@@ -632,6 +633,17 @@ def calm_water_resistance(ship: ShipConfig, speed_m_s: ArrayLike) -> np.ndarray:
     if method == "table":
         return _table_for(ship)(speed_m_s)
     raise UserInputError(f"ship '{ship.name}': unknown resistance.method {method!r}")
+
+
+def calm_water_speed_limit(ship: ShipConfig) -> float:
+    """Highest speed the calm-water model of a ship accepts. [m/s]
+
+    The last tabulated speed for ``method: table`` (pass it as ``v_max_m_s`` to
+    :func:`speed_for_power`); infinity for Hollenbach.
+    """
+    if ship.resistance.method == "table":
+        return _table_for(ship).v_max_m_s
+    return float("inf")
 
 
 _TABLE_CACHE: dict[tuple[str, float, float, float], TabulatedResistance] = {}

@@ -11,7 +11,12 @@ import typer
 from ..config import load_ship
 from ..constants import KNOT, kn_to_m_s, kw_to_w
 from ..errors import UserInputError
-from ..ship.resistance import brake_power, calm_water_resistance, speed_for_power
+from ..ship.resistance import (
+    brake_power,
+    calm_water_resistance,
+    calm_water_speed_limit,
+    speed_for_power,
+)
 from ..ship.wind import cx_curve, cx_curve_names
 from ._common import MultiValueCommand, TableFormat, emit
 
@@ -67,8 +72,9 @@ def speed(
     ship = load_ship(ship_file)
     p_kw = _values(brake_power_kw, "--brake-power-kw")
     eta_d, eta_s = ship.propulsion.eta_d, ship.propulsion.eta_s
+    v_max = min(v_max_kn * KNOT, calm_water_speed_limit(ship))
     v = speed_for_power(
-        kw_to_w(p_kw), lambda x: calm_water_resistance(ship, x), eta_d, eta_s, v_max_kn * KNOT
+        kw_to_w(p_kw), lambda x: calm_water_resistance(ship, x), eta_d, eta_s, v_max
     )
     if np.any(np.isnan(v)):
         bad = ", ".join(f"{x:g}" for x in p_kw[np.isnan(v)])

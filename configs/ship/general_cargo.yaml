@@ -47,5 +47,7 @@ foils:
   span_slope_deg: 6.0
   pitch_deg: 0.0
   x_quarter_chord_from_ap_m: 94.448
+  # Not given in the route study: root 1.5 m above the keel, at the hull side (docs/seakeeping.md)
+  root_depth_m: 4.5
   count: 2
   n_sections: 4

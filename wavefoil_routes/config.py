@@ -405,7 +405,10 @@ class TablesConfig(StrictModel):
     n_components: int = Field(100, ge=8, le=2000, description="Wave components per sea state")
     omega_lo_frac: float = Field(0.5, gt=0, lt=1, description="Lowest component / peak freq.")
     omega_hi_frac: float = Field(5.0, gt=1, le=20, description="Highest component / peak freq.")
-    record_s: float = Field(1800.0, ge=60, le=36000, description="Record length per sea state [s]")
+    record_peak_periods: float = Field(
+        150.0, ge=10, le=5000, description="Record length per sea state in peak periods [-]"
+    )
+    record_min_s: float = Field(600.0, ge=0, le=36000, description="Shortest record [s]")
     max_step_s: float = Field(0.1, gt=0, le=1.0, description="Largest time step [s]")
     max_semichords_per_step: float = Field(
         0.4, gt=0, le=2.0, description="Largest step in semichord time 2 U dt / c [-]"

@@ -1,0 +1,148 @@
+"""One-way foil kinematics: relative velocity, angle of attack and submergence of foil sections.
+
+Independent references: deep-water linear (Airy) wave kinematics, u = a w e^{kz} cos(psi),
+w = -a w e^{kz} sin(psi) for zeta = a cos(psi) (e.g. Faltinsen 1990, Table 2.1); the time a
+sinusoid a cos(psi) spends above a level d, arccos(d/a)/pi; and the long-wave limit in which a
+ship that follows the wave (heave RAO 1, pitch 0) sees no relative vertical flow. The RAOs here
+are analytic stand-ins, defined inside the tests only.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from wavefoil_routes.constants import G
+from wavefoil_routes.foil.kinematics import (
+    SectionKinematicsGeometry,
+    UnitSeriesGenerator,
+    inflow,
+    unit_coefficients,
+)
+
+GAMMA = np.radians(6.0)
+
+
+def _geom(z=-4.0, pitch=0.0):
+    """Two sections, port and starboard, at the bow (x = 44.5 m), span slope 6 deg."""
+    return SectionKinematicsGeometry(
+        x_m=np.array([44.5, 44.5]),
+        y_m=np.array([5.0, -5.0]),
+        z_m=np.array([z, z]),
+        normal_y=np.array([np.sin(GAMMA), -np.sin(GAMMA)]),
+        normal_z=np.array([np.cos(GAMMA), np.cos(GAMMA)]),
+        chord_m=np.array([2.5, 2.5]),
+        width_m=np.array([2.0, 2.0]),
+        weight=np.ones(2),
+        pitch_setting_rad=pitch,
+        aspect_ratio=6.5,
+    )
+
+
+def _series(omega, amp, phase, beta, speed, h3, h5, geom, t):
+    we, coef = unit_coefficients(
+        np.atleast_1d(omega), np.atleast_1d(amp), np.atleast_1d(phase),
+        np.full(np.size(omega), beta), speed, np.atleast_1d(h3), np.atleast_1d(h5), geom,
+    )  # fmt: skip
+    dt = t[1] - t[0]
+    return UnitSeriesGenerator(we, coef, dt, t.size).chunk_at(0, t.size), we
+
+
+def test_orbital_velocity_and_elevation_of_a_fixed_ship_match_airy():
+    """Fixed ship (RAOs 0), zero speed, one component: V and zeta are Airy's at the section."""
+    g = _geom()
+    w, a, ph, beta = 0.7, 1.3, 0.4, np.radians(150.0)
+    k = w**2 / G
+    t = np.linspace(0, 30, 301)
+    q, _ = _series(w, a, ph, beta, 0.0, 0.0, 0.0, g, t)
+    s = 0
+    psi = w * t - k * (g.x_m[s] * np.cos(beta) + g.y_m[s] * np.sin(beta)) + ph
+    u = a * w * np.exp(k * g.z_m[s]) * np.cos(psi)
+    np.testing.assert_allclose(q[:, 0], u * np.cos(beta), atol=1e-12)
+    np.testing.assert_allclose(q[:, 1], u * np.sin(beta), atol=1e-12)
+    np.testing.assert_allclose(q[:, 2], -a * w * np.exp(k * g.z_m[s]) * np.sin(psi), atol=1e-12)
+    np.testing.assert_allclose(q[:, 3], a * np.cos(psi), atol=1e-12)
+
+
+def test_chunked_series_equal_one_block():
+    """Streaming chunk by chunk gives the same series as one block (no error accumulates)."""
+    g = _geom()
+    rng = np.random.default_rng(3)
+    w = rng.uniform(0.3, 1.5, 20)
+    we, coef = unit_coefficients(
+        w, rng.uniform(0, 1, 20), rng.uniform(0, 6, 20), np.full(20, np.pi), 5.0,
+        0.3 * np.ones(20) + 0.1j, 0.01j * np.ones(20), g,
+    )  # fmt: skip
+    whole = UnitSeriesGenerator(we, coef, 0.05, 1000).chunk_at(0, 1000)
+    gen = UnitSeriesGenerator(we, coef, 0.05, 128)
+    parts = np.concatenate([gen.chunk_at(n0, min(128, 1000 - n0)) for n0 in range(0, 1000, 128)])
+    np.testing.assert_allclose(parts, whole, atol=1e-11)
+
+
+def test_ship_following_long_waves_sees_no_relative_flow():
+    """Heave RAO 1, pitch 0 and k -> 0: the section rides the water, alpha -> pitch setting 0."""
+    g = _geom()
+    t = np.linspace(0, 600, 2001)
+    q, _ = _series(0.05, 1.0, 0.0, np.pi, 0.0, 1.0, 0.0, g, t)
+    alpha, uin, _, wet = inflow(q, np.array([4.0]), 6.0, g)
+    assert np.abs(alpha).max() < 2e-3  # vs 0.0 rad exactly in the limit
+    # the ship does not surge: the horizontal orbital velocity a w (a = 4 m here) remains
+    assert np.abs(uin - 6.0).max() == pytest.approx(4.0 * 0.05, rel=1e-2)
+    assert wet.all()
+
+
+def test_calm_water_inflow_is_ship_speed_and_pitch_setting():
+    """Hs = 0: alpha is the pitch setting seen in the section plane of the sloping span,
+    atan(tan(theta) cos(gamma)); U_in = U; every section wet."""
+    th = np.radians(2.0)
+    g = _geom(pitch=th)
+    t = np.linspace(0, 10, 11)
+    q, _ = _series(0.8, 1.0, 0.0, np.pi, 0.0, 0.5, 0.01, g, t)
+    alpha, uin, rate, wet = inflow(q, np.array([0.0]), 7.0, g)
+    np.testing.assert_allclose(alpha, np.arctan(np.tan(th) * np.cos(GAMMA)), atol=1e-14)
+    np.testing.assert_allclose(uin, 7.0 * np.hypot(np.cos(th), np.sin(th) * np.cos(GAMMA)))
+    assert wet.all() and np.all(rate == 0)
+
+
+def test_small_angle_of_attack_is_normal_velocity_over_speed_and_port_equals_starboard():
+    """alpha ~ (w - eta3_dot) cos(gamma) / U for small motions; head seas are symmetric."""
+    g = _geom()
+    w, a, U = 0.9, 0.05, 8.0
+    k = w**2 / G
+    t = np.linspace(0, 20, 401)
+    q, we = _series(w, a, 0.0, np.pi, U, 0.0, 0.0, g, t)
+    alpha, *_ = inflow(q, np.array([1.0]), U, g)
+    psi = we * t + k * g.x_m[0]
+    wz = -a * w * np.exp(k * g.z_m[0]) * np.sin(psi)
+    ux = -a * w * np.exp(k * g.z_m[0]) * np.cos(psi)  # cos(beta) = -1
+    expected = np.arctan2(wz * np.cos(GAMMA), U - ux)
+    np.testing.assert_allclose(alpha[:, 0], expected, atol=1e-12)
+    np.testing.assert_allclose(alpha[:, 0], alpha[:, 1], atol=1e-12)
+
+
+def test_bow_down_pitch_lowers_the_angle_of_attack():
+    """Bow-down pitch turns the leading edge down: alpha = -eta5 cos(gamma) in calm water."""
+    g = _geom()
+    t = np.array([0.0, 0.1])
+    # a zero-amplitude wave is not needed: feed the pitch series directly
+    q = np.zeros((2, 4 * 2 + 3))
+    q[:, 4 * 2 + 1] = 0.02  # eta5 per unit Hs
+    alpha, *_ = inflow(q, np.array([1.0]), 5.0, g)
+    np.testing.assert_allclose(alpha, -0.02 * np.cos(GAMMA), rtol=1e-4)
+    assert t.size == 2
+
+
+@pytest.mark.parametrize("depth,amp", [(4.0, 5.0), (4.0, 8.0), (4.0, 3.0)])
+def test_emerged_fraction_of_a_regular_wave(depth, amp):
+    """Fixed ship, one component of amplitude a over a section at depth d: out of water for a
+    fraction arccos(d/a)/pi of the time (zero when a < d)."""
+    g = _geom(z=-depth)
+    w = 0.6
+    t = np.arange(0, 2 * np.pi / w * 200, 0.05)
+    q, _ = _series(w, amp, 0.0, np.pi, 0.0, 0.0, 0.0, g, t)
+    dry = np.zeros(1)
+    acc = np.zeros((2, 4))
+    _, _, _, wet = inflow(q, np.array([1.0]), 0.0, g, 0.0, acc, dry)
+    expected = np.arccos(depth / amp) / np.pi if amp > depth else 0.0
+    assert dry[0] / t.size == pytest.approx(expected, abs=2e-3)
+    assert acc[0, 0] == pytest.approx(wet[:, 0].sum())

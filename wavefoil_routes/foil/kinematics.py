@@ -1,0 +1,311 @@
+"""One-way foil kinematics in an irregular sea: inflow speed, angle of attack and submergence.
+
+Model 2 of the route study (section 4.4): the ship's heave and pitch come from the frequency
+domain (the RAOs *with* foils), the foil forces from the time domain. For every spanwise section
+of both foils this module turns a seeded realisation of the incident sea into time series of
+
+* the relative inflow speed ``U_in`` and angle of attack ``alpha`` in the section plane,
+* the nose-up rotation rate of the chord (ship pitch rate), for the dynamic-stall model,
+* whether the section is in the water.
+
+Kinematics (ship axes of the conventions: x forward, y to port, z up, moving with the ship)
+------------------------------------------------------------------------------------------
+For a component of amplitude ``A = a e^{i phi}`` at the origin, relative heading ``b``, frequency
+``omega`` and encounter frequency ``omega_e``, everything is ``Re{C exp(i omega_e t)}`` with, at a
+section at ``(x, y, z)`` (its quarter-chord strip midpoint, ``z < 0``)::
+
+    zeta   = A exp(-i k (x cos b + y sin b))             wave elevation above the section
+    u      = omega e^{k z} zeta  (cos b, sin b)           horizontal orbital velocity (x, y)
+    w      = i omega e^{k z} zeta                         vertical orbital velocity
+    s3     = (H3 - x H5) A,  s1 = z H5 A                  section displacement (heave, pitch)
+
+with ``H3`` [m/m] and ``H5`` [rad/m] the complex RAOs (pitch bow-down positive, so the vertical
+displacement is ``eta3 - x eta5`` and the horizontal one ``z eta5``). The water velocity relative
+to the section is ``V = (-U + u_x - i omega_e s1, u_y, w - i omega_e s3)``. Orbital velocities
+are taken at the section's mean depth (linear theory; no stretching); hull diffraction and the
+ship's own waves are neglected, as in the route study's one-way model.
+
+Section plane. The chord, at fixed pitch ``theta_f`` (nose up) on the ship, turns with the ship's
+pitch: chord nose-up angle ``phi = theta_f - eta5``; the foil-plane normal of the sloping span
+(tip down by ``gamma``) is ``n0 = (0, +-sin gamma, cos gamma)`` (port +), rotated with ``phi``.
+Then ``V_c = -V . c`` (towards the trailing edge), ``V_n = V . n``, ``alpha = atan2(V_n, V_c)``
+and ``U_in = sqrt(V_c^2 + V_n^2)``: the spanwise component is dropped (strip theory, unswept
+foil). The chordwise force along the chord is then the force along the ship's x axis (pitch
+setting 0 and no sweep; conventions).
+
+Submergence. A section is out of water when the local elevation minus its displaced height,
+``zeta - (z + eta3 - x eta5)``, is below ``emergence_depth_m`` (default 0: the quarter-chord
+point crosses the incident free surface).
+
+Everything scales with the significant wave height except the ship speed: the series are built
+once per (Tp, heading, speed) for unit Hs and scaled inside a compiled kernel for every Hs of the
+batch (the realisations share their phases across Hs, see
+:mod:`wavefoil_routes.seastate.realisation`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numba
+import numpy as np
+from numpy.typing import NDArray
+
+from ..constants import G
+from ..errors import UserInputError
+
+__all__ = [
+    "SectionKinematicsGeometry",
+    "geometry_from_sections",
+    "KinematicSeries",
+    "unit_coefficients",
+    "UnitSeriesGenerator",
+    "inflow",
+    "N_SECTION_Q",
+]
+
+#: Series per section: relative velocity x, y, z (wave part) and submergence (wave part).
+N_SECTION_Q = 4
+#: Ship series after the section series: heave, pitch, pitch rate.
+_N_SHIP_Q = 3
+
+
+@dataclass(frozen=True)
+class SectionKinematicsGeometry:
+    """What the kinematics need of the foil sections; arrays of shape ``(n_sections,)``.
+
+    Attributes
+    ----------
+    x_m, y_m, z_m
+        Quarter-chord strip midpoint in ship axes (``z < 0`` submerged). [m]
+    normal_y, normal_z
+        Foil-plane unit normal at zero pitch (``normal_x = 0``). [-]
+    chord_m, width_m
+        Local chord and strip width along the span. [m]
+    weight
+        Multiplier of the section's force in the foil total (1, or 2 for a mirrored section). [-]
+    pitch_setting_rad
+        Fixed pitch of the foils on the ship, nose up. [rad]
+    aspect_ratio
+        Effective aspect ratio for the finite-span correction. [-]
+    """
+
+    x_m: NDArray
+    y_m: NDArray
+    z_m: NDArray
+    normal_y: NDArray
+    normal_z: NDArray
+    chord_m: NDArray
+    width_m: NDArray
+    weight: NDArray
+    pitch_setting_rad: float
+    aspect_ratio: float
+
+    @property
+    def size(self) -> int:
+        return int(self.x_m.size)
+
+    def take(self, idx, weight: float = 1.0) -> SectionKinematicsGeometry:
+        """A subset of the sections, with their weights multiplied by ``weight``."""
+        return SectionKinematicsGeometry(
+            self.x_m[idx], self.y_m[idx], self.z_m[idx], self.normal_y[idx], self.normal_z[idx],
+            self.chord_m[idx], self.width_m[idx], self.weight[idx] * weight,
+            self.pitch_setting_rad, self.aspect_ratio,
+        )  # fmt: skip
+
+
+def geometry_from_sections(sections, pitch_setting_rad: float = 0.0) -> SectionKinematicsGeometry:
+    """Kinematic geometry from :func:`wavefoil_routes.foil.geometry.foil_sections` output."""
+    n = np.asarray(sections.normal, dtype=float)
+    if n.shape != (sections.size, 3) or np.any(np.abs(n[:, 0]) > 1e-12):
+        raise UserInputError("foil section normals must be (n, 3) with n_x = 0 (unswept foils)")
+    if np.any(np.asarray(sections.z_m) >= 0):
+        raise UserInputError("every foil section must be below the calm waterline (z_m < 0)")
+    return SectionKinematicsGeometry(
+        x_m=np.asarray(sections.x_m, float),
+        y_m=np.asarray(sections.y_m, float),
+        z_m=np.asarray(sections.z_m, float),
+        normal_y=n[:, 1].copy(),
+        normal_z=n[:, 2].copy(),
+        chord_m=np.asarray(sections.chord_m, float),
+        width_m=np.asarray(sections.width_m, float),
+        weight=np.ones(sections.size),
+        pitch_setting_rad=float(pitch_setting_rad),
+        aspect_ratio=float(sections.aspect_ratio),
+    )
+
+
+def unit_coefficients(
+    omega: NDArray,
+    amplitude: NDArray,
+    phase: NDArray,
+    beta: NDArray,
+    speed_m_s: float,
+    heave_rao: NDArray,
+    pitch_rao: NDArray,
+    geom: SectionKinematicsGeometry,
+) -> tuple[NDArray, NDArray]:
+    """Complex coefficients of every kinematic series, for the given component amplitudes.
+
+    Parameters
+    ----------
+    omega, amplitude, phase, beta
+        Components of one sea state, shape ``(n_comp,)``: frequency [rad/s], amplitude [m],
+        phase [rad] and relative heading of travel [rad].
+    speed_m_s
+        Ship speed. [m/s]
+    heave_rao, pitch_rao
+        Complex RAOs of the ship (with foils) at each component: [m/m] and [rad/m].
+    geom
+        Section geometry.
+
+    Returns
+    -------
+    omega_e : numpy.ndarray
+        Encounter frequencies, ``(n_comp,)``. [rad/s]
+    coef : numpy.ndarray
+        Complex, ``(n_comp, 4 n_sections + 3)``: per section ``[V_x, V_y, V_z, zeta - s3]`` (wave
+        parts, section ``s`` at columns ``4s..4s+3``), then heave, pitch and pitch rate.
+    """
+    k = omega**2 / G
+    omega_e = omega - k * speed_m_s * np.cos(beta)
+    a = amplitude * np.exp(1j * phase)
+    cb, sb = np.cos(beta), np.sin(beta)
+    x, y, z = geom.x_m[None, :], geom.y_m[None, :], geom.z_m[None, :]
+    zeta = a[:, None] * np.exp(-1j * k[:, None] * (x * cb[:, None] + y * sb[:, None]))
+    orb = omega[:, None] * np.exp(k[:, None] * z) * zeta
+    h3 = (heave_rao[:, None] - x * pitch_rao[:, None]) * a[:, None]
+    h1 = z * pitch_rao[:, None] * a[:, None]
+    iwe = 1j * omega_e[:, None]
+    ns = geom.size
+    coef = np.empty((omega.size, N_SECTION_Q * ns + _N_SHIP_Q), dtype=complex)
+    coef[:, 0 : 4 * ns : 4] = orb * cb[:, None] - iwe * h1
+    coef[:, 1 : 4 * ns : 4] = orb * sb[:, None]
+    coef[:, 2 : 4 * ns : 4] = 1j * orb - iwe * h3
+    coef[:, 3 : 4 * ns : 4] = zeta - h3
+    coef[:, 4 * ns] = heave_rao * a
+    coef[:, 4 * ns + 1] = pitch_rao * a
+    coef[:, 4 * ns + 2] = 1j * omega_e * pitch_rao * a
+    return omega_e, coef
+
+
+@dataclass(frozen=True)
+class KinematicSeries:
+    """Unit-Hs kinematic series of one chunk, ``(n_steps, 4 n_sections + 3)`` real. [SI]"""
+
+    values: NDArray
+
+
+class UnitSeriesGenerator:
+    """Evaluates ``Re{coef exp(i omega_e t)}`` chunk by chunk on ``t = n dt``, ``n = 0, 1, ...``.
+
+    The phase factors of a chunk are the chunk-start factors times a fixed table of in-chunk
+    factors (both exact complex exponentials, recomputed from ``n0 dt`` at every chunk, so no
+    error accumulates), and the sum over components is one real matrix product per chunk.
+    """
+
+    def __init__(self, omega_e: NDArray, coef: NDArray, dt_s: float, chunk: int):
+        self.omega_e = np.asarray(omega_e, float)
+        self.cr = np.ascontiguousarray(coef.real)
+        self.ci = np.ascontiguousarray(coef.imag)
+        self.dt = float(dt_s)
+        self.chunk = int(chunk)
+        ph = np.outer(np.arange(self.chunk) * self.dt, self.omega_e)
+        self._inner = np.exp(1j * ph)
+
+    def chunk_at(self, n0: int, n: int) -> NDArray:
+        """Series for steps ``n0 .. n0 + n - 1`` (``n <= chunk``), shape ``(n, n_q)``."""
+        start = np.exp(1j * self.omega_e * (n0 * self.dt))
+        e = self._inner[:n] * start[None, :]
+        return e.real @ self.cr - e.imag @ self.ci
+
+
+@numba.njit(cache=True, fastmath=False)
+def _inflow_kernel(q, hs, speed, theta_f, ny, nz, zs, emerg, alpha, uin, wet, qrate, acc, dry):
+    n_steps = q.shape[0]
+    ns = zs.size
+    nh = hs.size
+    for n in range(n_steps):
+        for ih in range(nh):
+            h = hs[ih]
+            eta5 = h * q[n, N_SECTION_Q * ns + 1]
+            rate = -h * q[n, N_SECTION_Q * ns + 2]
+            phi = theta_f - eta5
+            cp = np.cos(phi)
+            sp = np.sin(phi)
+            any_dry = False
+            for s in range(ns):
+                b = ih * ns + s
+                vx = -speed + h * q[n, 4 * s]
+                vy = h * q[n, 4 * s + 1]
+                vz = h * q[n, 4 * s + 2]
+                vc = -(vx * cp + vz * sp)
+                vn = -vx * sp * nz[s] + vy * ny[s] + vz * cp * nz[s]
+                a = np.arctan2(vn, vc)
+                alpha[n, b] = a
+                uin[n, b] = np.sqrt(vc * vc + vn * vn)
+                qrate[n, b] = rate
+                w = (h * q[n, 4 * s + 3] - zs[s]) > emerg
+                wet[n, b] = w
+                if w:
+                    acc[b, 0] += 1.0
+                    acc[b, 1] += a
+                    acc[b, 2] += a * a
+                    if abs(a) > acc[b, 3]:
+                        acc[b, 3] = abs(a)
+                else:
+                    any_dry = True
+            if any_dry:
+                dry[ih] += 1.0
+
+
+def inflow(
+    series: NDArray,
+    hs_m: NDArray,
+    speed_m_s: float,
+    geom: SectionKinematicsGeometry,
+    emergence_depth_m: float = 0.0,
+    acc: NDArray | None = None,
+    dry: NDArray | None = None,
+) -> tuple[NDArray, NDArray, NDArray, NDArray]:
+    """Angle of attack, inflow speed, pitch rate and submergence of every (Hs, section) pair.
+
+    Parameters
+    ----------
+    series
+        Unit-Hs series of a chunk, ``(n_steps, 4 n_sections + 3)`` (:class:`UnitSeriesGenerator`).
+    hs_m
+        Significant wave heights of the batch, ``(n_hs,)``. [m]
+    speed_m_s
+        Ship speed. [m/s]
+    geom
+        Section geometry.
+    emergence_depth_m
+        Submergence below which a section counts as out of water. [m]
+    acc
+        Optional ``(n_hs * n_sections, 4)`` accumulator of wet steps, sum alpha, sum alpha^2 and
+        max |alpha| (updated in place).
+    dry
+        Optional ``(n_hs,)`` count of steps with any section out of water (updated in place).
+
+    Returns
+    -------
+    alpha_rad, speed_m_s, pitch_rate_rad_s, submerged
+        Arrays ``(n_steps, n_hs * n_sections)``; column ``ih * n_sections + s``.
+    """
+    series = np.ascontiguousarray(series, dtype=float)
+    hs = np.ascontiguousarray(hs_m, dtype=float).ravel()
+    n, nb = series.shape[0], hs.size * geom.size
+    if series.shape[1] != N_SECTION_Q * geom.size + _N_SHIP_Q:
+        raise UserInputError("series columns do not match the section geometry")
+    alpha = np.empty((n, nb))
+    uin = np.empty((n, nb))
+    qrate = np.empty((n, nb))
+    wet = np.empty((n, nb), dtype=np.bool_)
+    acc = np.zeros((nb, 4)) if acc is None else acc
+    dry = np.zeros(hs.size) if dry is None else dry
+    _inflow_kernel(
+        series, hs, float(speed_m_s), geom.pitch_setting_rad, geom.normal_y, geom.normal_z,
+        geom.z_m, float(emergence_depth_m), alpha, uin, wet, qrate, acc, dry,
+    )  # fmt: skip
+    return alpha, uin, qrate, wet

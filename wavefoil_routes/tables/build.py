@@ -1,0 +1,476 @@
+"""Build the performance tables of a ship: every sea state of the grid, in parallel.
+
+Pipeline (route study, sections 4.3-4.4; docs/tables.md):
+
+1. **Hydrodynamics on a master grid** (:func:`hydro_grid`), once per ship: heave and pitch RAOs
+   with foils and the regular-wave added-resistance QTF with and without foils
+   (:mod:`wavefoil_routes.seakeeping`), over the table speeds, the headings needed and
+   ``n_omega_hydro`` log-spaced frequencies covering every realisation component.
+2. **Irregular-sea added resistance** per unit Hs^2 (Eq. 4, :func:`irregular_added_resistance`):
+   ``R / Hs^2 = 2 sum_d w_d int QTF(omega, beta + dtheta_d) S_1(omega) d omega`` with the PM
+   spectrum of unit Hs (trapezoidal rule on the master grid plus the closed-form PM tail above
+   it times the last QTF value) and the spreading quadrature ``w_d`` (one direction when
+   long-crested).
+3. **Foil thrust per case** (:func:`wavefoil_routes.tables.thrust.case_thrust`), one task per
+   (Tp, heading, speed) with all Hs, run with joblib over ``jobs`` processes with a tqdm
+   progress bar. Each task's random numbers come from the sea state's values
+   (:func:`wavefoil_routes.seastate.realisation.sea_state_seed`), so 1 and 2 jobs give identical
+   tables and a sub-grid reproduces the full grid's nodes.
+
+:func:`build_tables` returns the Dataset (layout in :mod:`.store`); :func:`ensure_tables` writes
+it to ``<out>/<ship>_<key>.nc`` unless a file with the same key (ship physics + settings) is
+already there. :func:`direct_sea_state` computes one sea state from scratch, for checks.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import dataclass
+from datetime import datetime, timezone
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+from numpy.typing import NDArray
+
+from ..config import ShipConfig, TablesConfig
+from ..constants import KNOT
+from ..errors import UserInputError
+from ..seastate.spectrum import pierson_moskowitz, spreading_quadrature
+from .lookup import THRUST_MODELS, fold_heading
+from .store import CONVENTIONS, table_path, tables_key, write_atomic
+from .thrust import FoilModelSpec, case_thrust
+
+__all__ = [
+    "HydroGrid",
+    "hydro_omega_grid",
+    "hydro_grid",
+    "irregular_added_resistance",
+    "build_tables",
+    "ensure_tables",
+    "direct_sea_state",
+]
+
+_SPREAD_HEADING_STEP_DEG = 7.5
+_N_SPREAD_DIRECTIONS = 15
+
+
+@dataclass(frozen=True)
+class HydroGrid:
+    """Frequency-domain results on the master grid; arrays ``(n_speed, n_heading, n_omega)``.
+
+    Attributes
+    ----------
+    speed_m_s, heading_rad, omega_rad_s
+        Grid coordinates. [m/s], [rad], [rad/s]
+    heave, pitch
+        Complex RAOs of the ship with foils. [m/m], [rad/m]
+    qtf, qtf_foils
+        Added-resistance QTF ``R_aw / zeta_a^2`` without and with foils. [N/m^2]
+    """
+
+    speed_m_s: NDArray
+    heading_rad: NDArray
+    omega_rad_s: NDArray
+    heave: NDArray
+    pitch: NDArray
+    qtf: NDArray
+    qtf_foils: NDArray
+
+    def speed_index(self, speed_m_s: float) -> int:
+        i = int(np.argmin(np.abs(self.speed_m_s - speed_m_s)))
+        if abs(self.speed_m_s[i] - speed_m_s) > 1e-9:
+            raise UserInputError(f"speed {speed_m_s} m/s is not on the hydrodynamic grid")
+        return i
+
+    def rao_function(self, speed_m_s: float):
+        """``rao(omega, beta) -> (heave, pitch)`` at one grid speed, bilinear in (beta, omega)."""
+        i = self.speed_index(speed_m_s)
+        h3, h5 = self.heave[i], self.pitch[i]
+        logw = np.log(self.omega_rad_s)
+        head = self.heading_rad
+
+        def rao(omega: NDArray, beta: NDArray):
+            b = fold_heading(beta)
+            lw = np.log(omega)
+            if np.any(lw < logw[0] - 1e-12) or np.any(lw > logw[-1] + 1e-12):
+                raise UserInputError("component frequency outside the hydrodynamic grid")
+            jw = np.clip(np.searchsorted(logw, lw, side="right") - 1, 0, logw.size - 2)
+            ww = (lw - logw[jw]) / (logw[jw + 1] - logw[jw])
+            if head.size == 1:
+                jb, wb = np.zeros(b.shape, int), np.zeros(b.shape)
+                jb1 = jb
+            else:
+                jb = np.clip(np.searchsorted(head, b, side="right") - 1, 0, head.size - 2)
+                wb = (b - head[jb]) / (head[jb + 1] - head[jb])
+                jb1 = jb + 1
+            out = []
+            for r in (h3, h5):
+                lo = r[jb, jw] * (1 - ww) + r[jb, jw + 1] * ww
+                hi = r[jb1, jw] * (1 - ww) + r[jb1, jw + 1] * ww
+                out.append(lo * (1 - wb) + hi * wb)
+            return out[0], out[1]
+
+        return rao
+
+
+def hydro_omega_grid(settings: TablesConfig) -> NDArray:
+    """Log-spaced master frequencies covering every realisation component. [rad/s]"""
+    lo = settings.omega_lo_frac * 2 * np.pi / max(settings.tp_s)
+    hi = settings.omega_hi_frac * 2 * np.pi / min(settings.tp_s)
+    return np.geomspace(0.98 * lo, 1.02 * hi, settings.n_omega_hydro)
+
+
+def _hydro_headings(settings: TablesConfig) -> NDArray:
+    head = np.radians(np.asarray(settings.heading_deg, float))
+    if settings.spreading_s is not None:
+        extra = np.radians(np.arange(0.0, 180.0 + 1e-9, _SPREAD_HEADING_STEP_DEG))
+        head = np.unique(np.round(np.concatenate([head, extra]), 12))
+    return head
+
+
+def _qtf(ship: ShipConfig, speed, head, omega, foils: bool) -> NDArray:
+    from ..seakeeping.added_resistance import added_resistance_qtf
+
+    q = added_resistance_qtf(ship, speed, head, omega, foils)
+    q = np.asarray(getattr(q, "values", q), dtype=float)
+    shape = (np.size(speed), np.size(head), np.size(omega))
+    if q.shape != shape:
+        raise UserInputError(f"added_resistance_qtf returned shape {q.shape}, expected {shape}")
+    return q
+
+
+def hydro_grid(
+    ship: ShipConfig,
+    speed_m_s: NDArray,
+    heading_rad: NDArray,
+    omega_rad_s: NDArray,
+) -> HydroGrid:
+    """RAOs with foils and QTFs with and without foils on a (speed, heading, omega) grid."""
+    from ..seakeeping.strip_theory import compute_raos
+
+    speed = np.atleast_1d(np.asarray(speed_m_s, float))
+    head = np.atleast_1d(np.asarray(heading_rad, float))
+    om = np.asarray(omega_rad_s, float)
+    ds = compute_raos(ship, speed, head, om, foils=True).transpose("speed", "heading", "omega")
+    return HydroGrid(
+        speed_m_s=speed,
+        heading_rad=head,
+        omega_rad_s=om,
+        heave=np.asarray(ds["heave"].values, complex),
+        pitch=np.asarray(ds["pitch"].values, complex),
+        qtf=_qtf(ship, speed, head, om, False),
+        qtf_foils=_qtf(ship, speed, head, om, True),
+    )
+
+
+def irregular_added_resistance(
+    qtf: NDArray,
+    omega_rad_s: NDArray,
+    hydro_heading_rad: NDArray,
+    tp_s: NDArray,
+    heading_rad: NDArray,
+    spreading_s: float | None = None,
+) -> NDArray:
+    """Mean added resistance in irregular seas per unit Hs^2 (Eq. 4 of the route study).
+
+    Parameters
+    ----------
+    qtf
+        ``R_aw / zeta_a^2`` on ``(n_speed, n_hydro_heading, n_omega)``. [N/m^2]
+    omega_rad_s
+        Frequencies of the QTF (increasing). [rad/s]
+    hydro_heading_rad
+        Headings of the QTF, increasing within 0..pi. [rad]
+    tp_s
+        Peak periods, ``(n_tp,)``. [s]
+    heading_rad
+        Mean relative headings wanted, ``(n_heading,)``. [rad]
+    spreading_s
+        Cosine-power spreading exponent, or None (long-crested).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``R_aw / Hs^2``, shape ``(n_tp, n_heading, n_speed)``. [N/m^2]
+    """
+    om = np.asarray(omega_rad_s, float)
+    tp = np.asarray(tp_s, float)
+    s1 = pierson_moskowitz(om[None, :], 1.0, tp[:, None])  # (n_tp, n_om)
+    wp = 2 * np.pi / tp
+    tail = (1.0 - np.exp(-1.25 * (wp / om[-1]) ** 4)) / 16.0  # m0 above the grid, Hs = 1
+    # long-crested R/Hs^2 at every hydro heading: (n_tp, n_speed, n_hh)
+    integ = np.trapezoid(qtf[None, :, :, :] * s1[:, None, None, :], om, axis=-1)
+    r_lc = 2.0 * (integ + qtf[None, :, :, -1] * tail[:, None, None])
+    offs, w = spreading_quadrature(spreading_s, _N_SPREAD_DIRECTIONS)
+    hh = np.asarray(hydro_heading_rad, float)
+    out = np.zeros((tp.size, np.size(heading_rad), qtf.shape[0]))
+    for ib, b in enumerate(np.atleast_1d(heading_rad)):
+        for d, wd in zip(offs, w, strict=True):
+            bb = float(fold_heading(b + d))
+            if hh.size == 1:
+                val = r_lc[:, :, 0]
+            else:
+                j = int(np.clip(np.searchsorted(hh, bb, side="right") - 1, 0, hh.size - 2))
+                f = (bb - hh[j]) / (hh[j + 1] - hh[j])
+                if not -1e-9 <= f <= 1 + 1e-9:
+                    raise UserInputError(f"heading {np.degrees(bb):.1f} deg outside the QTF grid")
+                val = r_lc[:, :, j] * (1 - f) + r_lc[:, :, j + 1] * f
+            out[:, ib, :] += wd * val
+    return out
+
+
+def _geometry(ship: ShipConfig):
+    from ..foil.geometry import foil_sections
+    from ..foil.kinematics import geometry_from_sections
+
+    return geometry_from_sections(foil_sections(ship), np.radians(ship.foils.pitch_deg))
+
+
+def _foil_spec(ship: ShipConfig) -> FoilModelSpec:
+    return FoilModelSpec(section=ship.foils.section, reynolds_number=ship.foils.reynolds_number)
+
+
+def _run_task(args):
+    hs, tp, head, speed, geom, rao_grid, settings, foil, models = args
+    return case_thrust(
+        hs, tp, head, speed, geom, rao_grid.rao_function(speed), settings, foil, models
+    )
+
+
+def _speed_slice(grid: HydroGrid, i: int) -> HydroGrid:
+    """The grid at one speed (what a task needs; small to send to a worker)."""
+    s = slice(i, i + 1)
+    return HydroGrid(
+        grid.speed_m_s[s], grid.heading_rad, grid.omega_rad_s, grid.heave[s], grid.pitch[s],
+        grid.qtf[s], grid.qtf_foils[s],
+    )  # fmt: skip
+
+
+def build_tables(
+    ship: ShipConfig,
+    settings: TablesConfig | None = None,
+    jobs: int = 1,
+    progress: bool = True,
+    models: tuple[str, ...] = THRUST_MODELS,
+) -> xr.Dataset:
+    """Compute the performance tables of ``ship`` on the settings' grid.
+
+    Parameters
+    ----------
+    ship
+        Ship config with foils.
+    settings
+        Grid and numerical settings; default :class:`~wavefoil_routes.config.TablesConfig()`.
+    jobs
+        Worker processes (joblib, loky backend); 1 runs in this process. [-]
+    progress
+        Show a tqdm progress bar on stderr.
+    models
+        Thrust models to compute.
+
+    Returns
+    -------
+    xarray.Dataset
+        The table (layout in :mod:`wavefoil_routes.tables.store`).
+    """
+    from joblib import Parallel, delayed
+    from tqdm.auto import tqdm
+
+    from .. import __version__
+    from .store import ship_hash
+
+    settings = settings or TablesConfig()
+    if ship.foils is None:
+        raise UserInputError(f"{ship.name}: the ship config has no 'foils' section")
+    if jobs < 1:
+        raise UserInputError(f"--jobs must be >= 1 (got {jobs})")
+    t0 = time.perf_counter()
+    hs = np.asarray(settings.hs_m, float)
+    tp = np.asarray(settings.tp_s, float)
+    head_deg = np.asarray(settings.heading_deg, float)
+    spd_kn = np.asarray(settings.speed_kn, float)
+    speeds = spd_kn * KNOT
+    heads = np.radians(head_deg)
+    omega = hydro_omega_grid(settings)
+    grid = hydro_grid(ship, speeds, _hydro_headings(settings), omega)
+    geom = _geometry(ship)
+    foil = _foil_spec(ship)
+
+    raw = irregular_added_resistance(
+        grid.qtf, omega, grid.heading_rad, tp, heads, settings.spreading_s
+    )
+    raw_f = irregular_added_resistance(
+        grid.qtf_foils, omega, grid.heading_rad, tp, heads, settings.spreading_s
+    )
+
+    slices = [_speed_slice(grid, i) for i in range(speeds.size)]
+    tasks = [
+        (it, ib, iv, (hs, tp[it], heads[ib], speeds[iv], geom, slices[iv], settings, foil, models))
+        for iv in range(speeds.size)[::-1]  # fast speeds (shortest steps) first
+        for ib in range(heads.size)
+        for it in range(tp.size)
+    ]
+    bar = tqdm(total=len(tasks), desc=f"tables {ship.name}", unit="sea state", disable=not progress)
+    if jobs == 1:
+        results = []
+        for t in tasks:
+            results.append(_run_task(t[3]))
+            bar.update()
+    else:
+        par = Parallel(n_jobs=jobs, backend="loky", return_as="generator")
+        results = []
+        for r in par(delayed(_run_task)(t[3]) for t in tasks):
+            results.append(r)
+            bar.update()
+    bar.close()
+
+    shape4 = (hs.size, tp.size, heads.size, speeds.size)
+    thrust = np.zeros((len(models),) + shape4)
+    stat_names = (
+        "emerged_time_frac", "aoa_mean_rad", "aoa_std_rad", "aoa_abs_max_rad", "heave_std_m",
+        "pitch_std_rad",
+    )  # fmt: skip
+    stats = {k: np.zeros(shape4) for k in stat_names}
+    dt = np.zeros(shape4[1:])
+    nsteps = np.zeros(shape4[1:], dtype=np.int64)
+    for (it, ib, iv, _), r in zip(tasks, results, strict=True):
+        for im, m in enumerate(models):
+            thrust[im, :, it, ib, iv] = r["foil_thrust_n"][m]
+        for k in stat_names:
+            stats[k][:, it, ib, iv] = r[k]
+        dt[it, ib, iv] = r["dt_s"]
+        nsteps[it, ib, iv] = r["n_steps"]
+
+    dims4 = ("hs_m", "tp_s", "heading_deg", "speed_kn")
+    dims3 = dims4[1:]
+
+    def var(dims, data, long_name, units):
+        return (dims, data, {"long_name": long_name, "units": units})
+
+    ds = xr.Dataset(
+        {
+            "foil_thrust_n": var(
+                ("thrust_model",) + dims4,
+                thrust,
+                "time-mean chordwise force of both foils along the ship's x axis",
+                "N",
+            ),
+            "emerged_time_frac": var(
+                dims4,
+                stats["emerged_time_frac"],
+                "fraction of time any section is out of water",
+                "1",
+            ),
+            "aoa_mean_rad": var(dims4, stats["aoa_mean_rad"], "mean angle of attack (wet)", "rad"),
+            "aoa_std_rad": var(
+                dims4, stats["aoa_std_rad"], "std of the angle of attack (wet)", "rad"
+            ),
+            "aoa_abs_max_rad": var(
+                dims4, stats["aoa_abs_max_rad"], "largest |angle of attack| (wet)", "rad"
+            ),
+            "heave_std_m": var(dims4, stats["heave_std_m"], "std of heave, with foils", "m"),
+            "pitch_std_rad": var(dims4, stats["pitch_std_rad"], "std of pitch, with foils", "rad"),
+            "added_resistance_per_hs2": var(
+                dims3, raw, "mean added resistance in waves per Hs^2, foils retracted", "N m-2"
+            ),
+            "added_resistance_foils_per_hs2": var(
+                dims3, raw_f, "mean added resistance in waves per Hs^2, foils deployed", "N m-2"
+            ),
+            "record_dt_s": var(dims3, dt, "time step of the realisation", "s"),
+            "record_steps": var(dims3, nsteps, "time steps of the realisation", "1"),
+        },  # fmt: skip
+        coords={
+            "thrust_model": ("thrust_model", list(models)),
+            "hs_m": ("hs_m", hs, {"long_name": "significant wave height", "units": "m"}),
+            "tp_s": ("tp_s", tp, {"long_name": "spectral peak period", "units": "s"}),
+            "heading_deg": (
+                "heading_deg",
+                head_deg,
+                {"long_name": "relative wave heading, 0 following, 180 head seas", "units": "deg"},
+            ),
+            "speed_kn": ("speed_kn", spd_kn, {"long_name": "ship speed", "units": "kn"}),
+        },  # fmt: skip
+        attrs={
+            "title": f"wavefoil-routes performance tables of {ship.name}",
+            "ship_name": ship.name,
+            "ship_config_hash": ship_hash(ship),
+            "tables_key": tables_key(ship, settings),
+            "package_version": __version__,
+            "seed": int(settings.seed),
+            "settings_json": json.dumps(settings.model_dump(mode="json"), sort_keys=True),
+            "spectrum": "Pierson-Moskowitz (Hs, Tp)",
+            "conventions": CONVENTIONS,
+            "created_utc": datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
+            "build_seconds": round(time.perf_counter() - t0, 2),
+            "jobs": int(jobs),
+        },
+    )
+    return ds
+
+
+def ensure_tables(
+    ship: ShipConfig,
+    out_dir: Path | str,
+    settings: TablesConfig | None = None,
+    jobs: int = 1,
+    progress: bool = True,
+    force: bool = False,
+) -> tuple[Path, bool]:
+    """Build and write the tables of ``ship`` into ``out_dir`` unless they are already there.
+
+    Returns
+    -------
+    path : pathlib.Path
+        The table file.
+    built : bool
+        False when an up-to-date file (same ship physics and settings) was found.
+    """
+    path = table_path(ship, out_dir, settings)
+    if path.is_file() and not force:
+        return path, False
+    ds = build_tables(ship, settings, jobs=jobs, progress=progress)
+    return write_atomic(ds, path), True
+
+
+def direct_sea_state(
+    ship: ShipConfig,
+    hs_m: float,
+    tp_s: float,
+    heading_rad: float,
+    speed_m_s: float,
+    settings: TablesConfig | None = None,
+    models: tuple[str, ...] = THRUST_MODELS,
+) -> dict:
+    """One sea state computed from scratch (no table): thrust, statistics, added resistance.
+
+    The realisation, time base and master frequency grid are those the table build uses for the
+    same values, so at a table node this reproduces the table.
+
+    Returns
+    -------
+    dict
+        ``foil_thrust_n`` ``{model: float}`` [N], ``added_resistance_n`` and
+        ``added_resistance_foils_n`` [N], and the kinematic statistics of
+        :func:`~wavefoil_routes.tables.thrust.case_thrust`.
+    """
+    settings = settings or TablesConfig()
+    beta = float(fold_heading(heading_rad))
+    omega = hydro_omega_grid(settings)
+    heads = np.array([beta]) if settings.spreading_s is None else _hydro_headings(settings)
+    grid = hydro_grid(ship, np.array([speed_m_s]), heads, omega)
+    r = case_thrust(
+        np.array([hs_m]), tp_s, beta, speed_m_s, _geometry(ship), grid.rao_function(speed_m_s),
+        settings, _foil_spec(ship), models,
+    )  # fmt: skip
+    out = {"foil_thrust_n": {m: float(v[0]) for m, v in r["foil_thrust_n"].items()}}
+    for k, v in r.items():
+        if k != "foil_thrust_n":
+            out[k] = float(np.asarray(v).ravel()[0])
+    for key, q in (("added_resistance_n", grid.qtf), ("added_resistance_foils_n", grid.qtf_foils)):
+        per = irregular_added_resistance(
+            q, omega, grid.heading_rad, [tp_s], [beta], settings.spreading_s
+        )
+        out[key] = float(per[0, 0, 0]) * hs_m**2
+    return out

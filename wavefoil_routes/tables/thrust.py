@@ -1,0 +1,212 @@
+"""Mean foil thrust per sea state, models 1 (quasi-static) and 2 (Leishman-Beddoes), one-way.
+
+One *case* is a (Tp, heading, speed) with a batch of significant wave heights: the unit-Hs
+kinematic series of :mod:`wavefoil_routes.foil.kinematics` are streamed chunk by chunk through
+the force models of :mod:`wavefoil_routes.foil` (their ``*_stats`` forms, which keep running
+sums and no histories) and reduced to, per Hs,
+
+* ``foil_thrust_n``: time-mean chordwise force of all sections, both foils, along the ship's x
+  axis, ``sum_s 1/2 rho ds_s mean(U^2 c cc)`` (with a pitch setting ``theta_f`` the normal force
+  adds ``-sin(theta_f) n_z`` of itself) [N];
+* ``emerged_time_frac``: fraction of the steps with any section out of water [-];
+* ``aoa_mean_rad``, ``aoa_std_rad``, ``aoa_abs_max_rad``: angle of attack over the wetted steps
+  of all sections [rad];
+* ``heave_std_m``, ``pitch_std_rad``: standard deviation of the ship's heave and pitch [m, rad].
+
+Time base of a case (deterministic in the case's values, so any sub-grid reproduces it):
+``dt = min(max_step_s, T_e / steps_per_encounter_period, max_semichords_per_step c_min /
+(2 (U + 2 m/s)))`` with ``T_e`` the shortest encounter period of the components up to 2.5
+omega_p, and a record of ``max(record_min_s, record_peak_periods Tp)``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..config import TablesConfig
+from ..constants import RHO_WATER, G
+from ..errors import UserInputError
+from ..foil.kinematics import (
+    SectionKinematicsGeometry,
+    UnitSeriesGenerator,
+    inflow,
+    unit_coefficients,
+)
+from ..seastate.realisation import pm_components, sea_state_seed
+from .lookup import THRUST_MODELS, fold_heading
+
+__all__ = ["FoilModelSpec", "time_base", "case_thrust", "CHUNK_STEPS", "U_ORBITAL_REF_M_S"]
+
+#: Steps per streamed chunk (fixed: the result must not depend on it, and it does not).
+CHUNK_STEPS = 4096
+#: Orbital-velocity allowance added to the ship speed when sizing the semichord step. [m/s]
+U_ORBITAL_REF_M_S = 2.0
+
+RaoFunction = Callable[[NDArray, NDArray], tuple[NDArray, NDArray]]
+
+
+@dataclass(frozen=True)
+class FoilModelSpec:
+    """The foil section and force-model options shared by every case of a ship."""
+
+    section: str = "naca0015"
+    reynolds_number: float | None = None
+    constants: dict | None = None
+
+
+def time_base(
+    tp_s: float, heading_rad: float, speed_m_s: float, chord_min_m: float, settings: TablesConfig
+) -> tuple[float, int]:
+    """Time step and number of steps of a case (see the module docstring).
+
+    Returns
+    -------
+    dt_s : float
+        Time step. [s]
+    n_steps : int
+        Number of steps of the record. [-]
+    """
+    wp = 2 * np.pi / tp_s
+    w = wp * np.linspace(settings.omega_lo_frac, min(2.5, settings.omega_hi_frac), 64)
+    we = np.abs(w - w**2 / G * speed_m_s * np.cos(heading_rad)).max()
+    dt = min(
+        settings.max_step_s,
+        2 * np.pi / (we * settings.steps_per_encounter_period),
+        settings.max_semichords_per_step * chord_min_m / (2 * (speed_m_s + U_ORBITAL_REF_M_S)),
+    )
+    record = max(settings.record_min_s, settings.record_peak_periods * tp_s)
+    return float(dt), int(math.ceil(record / dt))
+
+
+def _force_stats(model: str):
+    if model == "leishman-beddoes":
+        from ..foil.leishman_beddoes import leishman_beddoes_stats
+
+        return leishman_beddoes_stats
+    if model == "quasi-static":
+        from ..foil.quasi_static import quasi_static_stats
+
+        return quasi_static_stats
+    raise UserInputError(f"unknown thrust model '{model}' (valid: {', '.join(THRUST_MODELS)})")
+
+
+def case_thrust(
+    hs_m: NDArray,
+    tp_s: float,
+    heading_rad: float,
+    speed_m_s: float,
+    geom: SectionKinematicsGeometry,
+    rao: RaoFunction,
+    settings: TablesConfig,
+    foil: FoilModelSpec = FoilModelSpec(),
+    models: tuple[str, ...] = THRUST_MODELS,
+) -> dict[str, NDArray]:
+    """Mean thrust and kinematic statistics of one (Tp, heading, speed) for a batch of Hs.
+
+    Parameters
+    ----------
+    hs_m
+        Significant wave heights, ``(n_hs,)``. [m]
+    tp_s
+        Peak period. [s]
+    heading_rad
+        Mean relative wave heading (0 following, pi head seas). [rad]
+    speed_m_s
+        Ship speed. [m/s]
+    geom
+        Foil sections (both foils).
+    rao
+        ``rao(omega, beta) -> (heave, pitch)``: complex RAOs of the ship with foils at this speed
+        for component frequencies [rad/s] and relative headings [rad] (arrays of one shape).
+    settings
+        Table settings (realisation, time base, emergence).
+    foil
+        Section and model options.
+    models
+        Thrust models to run.
+
+    Returns
+    -------
+    dict of numpy.ndarray
+        ``foil_thrust_n`` as ``{model: (n_hs,)}`` and the statistics of the module docstring,
+        each ``(n_hs,)``.
+    """
+    hs = np.atleast_1d(np.asarray(hs_m, dtype=float))
+    beta0 = float(fold_heading(heading_rad))
+    mirror = settings.spreading_s is None and abs(np.sin(beta0)) < 1e-9
+    g = geom.take(np.flatnonzero(geom.y_m > 0), 2.0) if mirror else geom
+
+    seed = sea_state_seed(settings.seed, tp_s, beta0, speed_m_s)
+    comps = pm_components(
+        1.0, tp_s, [seed], settings.n_components, settings.omega_lo_frac,
+        settings.omega_hi_frac, settings.spreading_s,
+    )  # fmt: skip
+    omega, amp, phase = comps.omega[0], comps.amplitude[0], comps.phase[0]
+    beta = beta0 + comps.dtheta[0]
+    h3, h5 = rao(omega, fold_heading(beta))
+    omega_e, coef = unit_coefficients(omega, amp, phase, beta, speed_m_s, h3, h5, g)
+
+    dt, n_steps = time_base(tp_s, beta0, speed_m_s, float(g.chord_m.min()), settings)
+    gen = UnitSeriesGenerator(omega_e, coef, dt, CHUNK_STEPS)
+    ns, nh = g.size, hs.size
+    nb = ns * nh
+    chord = np.tile(g.chord_m, nh)
+    acc = np.zeros((nb, 4))
+    dry = np.zeros(nh)
+    runners = {m: _force_stats(m) for m in models}
+    states: dict = {m: None for m in models}
+    stats: dict = {m: None for m in models}
+    if "leishman-beddoes" in models:
+        from ..foil.leishman_beddoes import LBState
+
+        states["leishman-beddoes"] = LBState.new(nb)
+    ship_sq = np.zeros(2)
+    n0 = 0
+    while n0 < n_steps:
+        n = min(CHUNK_STEPS, n_steps - n0)
+        series = gen.chunk_at(n0, n)
+        ship_sq += np.sum(series[:, -3:-1] ** 2, axis=0)
+        alpha, uin, qrate, wet = inflow(
+            series, hs, speed_m_s, g, settings.emergence_depth_m, acc, dry
+        )
+        for m, fn in runners.items():
+            kw = dict(
+                section=foil.section, aspect_ratio=g.aspect_ratio, submerged=wet,
+                stats=stats[m], reynolds_number=foil.reynolds_number,
+            )  # fmt: skip
+            if m == "leishman-beddoes":
+                kw.update(pitch_rate_rad_s=qrate, state=states[m], constants=foil.constants)
+            stats[m] = fn(alpha, uin, dt, chord, **kw)
+        n0 += n
+
+    th = g.pitch_setting_rad
+    w = np.tile(g.weight * g.width_m, nh).reshape(nh, ns)
+    nz = g.normal_z[None, :]
+    out: dict = {"foil_thrust_n": {}}
+    for m in models:
+        st = stats[m]
+        fc = st.mean_u2c_cc.reshape(nh, ns)
+        fn_ = st.mean_u2c_cn.reshape(nh, ns)
+        fx = fc * np.cos(th) - fn_ * nz * np.sin(th)
+        out["foil_thrust_n"][m] = 0.5 * RHO_WATER * np.sum(w * fx, axis=1)
+    out["emerged_time_frac"] = dry / n_steps
+    nwet = acc[:, 0].reshape(nh, ns).sum(axis=1)
+    s1 = acc[:, 1].reshape(nh, ns).sum(axis=1)
+    s2 = acc[:, 2].reshape(nh, ns).sum(axis=1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        mean = np.where(nwet > 0, s1 / nwet, 0.0)
+        var = np.where(nwet > 0, s2 / nwet - mean**2, 0.0)
+    out["aoa_mean_rad"] = mean
+    out["aoa_std_rad"] = np.sqrt(np.maximum(var, 0.0))
+    out["aoa_abs_max_rad"] = acc[:, 3].reshape(nh, ns).max(axis=1)
+    unit_std = np.sqrt(ship_sq / n_steps)
+    out["heave_std_m"] = hs * unit_std[0]
+    out["pitch_std_rad"] = hs * unit_std[1]
+    out["dt_s"] = dt
+    out["n_steps"] = n_steps
+    return out

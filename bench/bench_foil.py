@@ -1,0 +1,68 @@
+"""Speed of the foil force kernels (Leishman-Beddoes, quasi-static) on one core.
+
+Figures: ``lb_ns_per_section_step`` (the L-B kernel, full histories written), its streaming form
+``lb_stats_ns_per_section_step`` (time-mean statistics only), ``lb_batch_sections`` and
+``lb_steps``. Inputs are irregular (sums of random-phase sinusoids in angle and speed, excursions
+past stall, a few sections leaving the water) so every branch of the kernel is exercised.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from wavefoil_routes.foil.airfoil import load_section
+from wavefoil_routes.foil.forces import ForceStats
+from wavefoil_routes.foil.leishman_beddoes import LBState, leishman_beddoes, leishman_beddoes_stats
+
+N_BATCH = 10_000
+N_STEPS = 2_000
+DT_S = 0.05
+
+
+def _inputs(n_steps: int, n_batch: int, seed: int = 1):
+    rng = np.random.default_rng(seed)
+    t = np.arange(n_steps)[:, None] * DT_S
+    alpha = np.zeros((n_steps, n_batch))
+    for _ in range(4):
+        om = rng.uniform(0.4, 1.2, n_batch)
+        ph = rng.uniform(0, 2 * np.pi, n_batch)
+        amp = rng.uniform(0.02, 0.15, n_batch)
+        alpha += amp * np.sin(om * t + ph)
+    speed = 6.0 + 1.0 * np.sin(0.8 * t + rng.uniform(0, 6, n_batch))
+    wet = np.ones((n_steps, n_batch), dtype=bool)
+    wet[:, ::50] = np.sin(0.3 * t[:, 0])[:, None] > -0.9
+    return alpha, speed, wet
+
+
+def run() -> dict[str, float | int]:
+    sec = load_section("naca0015")
+    chord = np.full(N_BATCH, 2.65)
+    alpha, speed, wet = _inputs(N_STEPS, N_BATCH)
+    # compile / warm up on a small batch
+    leishman_beddoes(alpha[:50, :10], speed[:50, :10], DT_S, chord[:10], sec, 6.54, wet[:50, :10])
+    leishman_beddoes_stats(
+        alpha[:50, :10], speed[:50, :10], DT_S, chord[:10], sec, 6.54, wet[:50, :10]
+    )
+    best = np.inf
+    for _ in range(2):
+        t0 = time.process_time()
+        leishman_beddoes(alpha, speed, DT_S, chord, sec, 6.54, wet, state=LBState.new(N_BATCH))
+        best = min(best, time.process_time() - t0)
+    best_s = np.inf
+    for _ in range(2):
+        t0 = time.process_time()
+        leishman_beddoes_stats(alpha, speed, DT_S, chord, sec, 6.54, wet, stats=ForceStats(N_BATCH))
+        best_s = min(best_s, time.process_time() - t0)
+    n = N_BATCH * N_STEPS
+    return {
+        "lb_ns_per_section_step": round(best / n * 1e9, 1),
+        "lb_stats_ns_per_section_step": round(best_s / n * 1e9, 1),
+        "lb_batch_sections": N_BATCH,
+        "lb_steps": N_STEPS,
+    }
+
+
+if __name__ == "__main__":
+    print(run())

@@ -1,0 +1,934 @@
+"""Model 2: Leishman-Beddoes (1989) dynamic stall, batched over sections, for water (M -> 0).
+
+The kernel steps a whole batch of spanwise sections (thousands of sections x sea states) through
+arbitrary, non-harmonic histories of angle of attack ``alpha(t)`` and inflow speed ``U(t)``. It is
+compiled with numba and loops over the batch inside each time step, so the per-section state lives
+in a few contiguous arrays and long records can be streamed through in chunks (pass the returned
+:class:`LBState` back in). docs/foil_model.md sets out the equations as implemented and every
+deviation from L-B 1989; the short version, step ``n`` of one section:
+
+1. Semichord time ``dS = 2 U dt / c``. Angle surrogate ``a_s`` = ``alpha`` up to
+   ``alpha_max_deg`` (50 deg), reflected about 90 deg in reverse flow so that it is continuous
+   through +-180 deg; 3/4-chord angle ``a_c = a_s + c q / (2 U)`` with the pitch rate ``q``.
+2. Attached flow, circulatory: deficiency functions ``X, Y`` (Beddoes' recursion) with R. T.
+   Jones' incompressible Wagner constants; ``a_E = a_c - X - Y``, ``CN_C = CN_alpha a_E``.
+3. Impulsive (apparent mass) normal force of a thin plate in incompressible flow:
+   ``CN_I = pi c / (2 U^2) * (d(U sin a_s)/dt + c/4 dq/dt)`` (Theodorsen's non-circulatory
+   terms about the quarter chord). This replaces L-B's compressible form, which degenerates at
+   ``M ~ 0`` (LB_MODEL.md section 3).
+4. Leading-edge pressure lag ``T_p``: ``CN' = CN_P - D_p``; lagged angle ``a_f = CN'/CN_alpha``;
+   leading-edge separation when ``|CN'| > CN1``.
+5. Trailing-edge separation: ``f' = f(a_f)`` from the static table (Kirchhoff inverted), lagged by
+   ``T_f`` into ``f''``; ``CN_f = CN_C ((1 + sqrt f'')/2)^2 + R_n(a_f) + CN_I`` where ``R_n`` is
+   the part of the static ``CN`` the Kirchhoff law does not carry (zero wherever ``f`` is
+   inside (0, 1)), so the slow limit returns the static ``CN`` at every angle.
+6. Chordwise force: ``CC = CN_alpha a_E^2 r'' + R_c(a_f) - CD0 cos(alpha)``, where ``r(alpha)``,
+   the static chordwise-suction ratio ``(CC_st + CD0 cos a) / (CN_alpha a^2)``, takes the role
+   of L-B's ``eta sqrt(f)`` and is lagged with ``f``. The slow limit is the static ``CC``,
+   negative between 29 and 49 deg at Re 1e7.
+7. Leading-edge vortex: feed ``C_V = CN_C (1 - ((1 + sqrt f'')/2)^2)`` accumulated with ``T_v``
+   while ``0 < tau_v < T_vl`` and ``|alpha|`` grows; vortex clock ``tau_v`` from LE separation,
+   re-shedding after ``T_vl + 2 (1 - f'') / St``. ``CN = CN_f + CN_v``.
+8. Beyond ``cutout_deg - cutout_delta_deg`` (40 deg) the output blends (cosine) to the static
+   table, which it reaches at ``cutout_deg`` (45 deg); reverse flow is static.
+9. Finite span: Helmbold correction of lift and drag (:mod:`.finite_span`).
+
+A section out of water (``submerged`` False) gives zero force; when it re-enters its state
+restarts from the steady state at the current inputs. The first step of a run starts the same way.
+
+References
+----------
+Leishman, J. G. and Beddoes, T. S. (1989). A semi-empirical model for dynamic stall. J. American
+    Helicopter Society 34(3), 3-17.
+Jones, R. T. (1940). The unsteady lift of a wing of finite aspect ratio. NACA Report 681.
+Theodorsen, T. (1935). General theory of aerodynamic instability and the mechanism of flutter.
+    NACA Report 496.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numba
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ..errors import NotImplementedPhysicsError, UserInputError
+from .airfoil import SectionTable, load_section
+from .finite_span import helmbold_lift_ratio
+from .forces import N_ACC, ForceCoefficients, ForceStats
+
+__all__ = [
+    "LBConstants",
+    "LBState",
+    "LBSectionData",
+    "prepare_section",
+    "leishman_beddoes",
+    "leishman_beddoes_stats",
+]
+
+
+@dataclass(frozen=True)
+class LBConstants:
+    """Constants of the Leishman-Beddoes model (time constants in semichords).
+
+    Attributes
+    ----------
+    A1, A2, b1, b2
+        Two-exponential indicial (Wagner) response ``1 - A1 exp(-b1 s) - A2 exp(-b2 s)``.
+        Default: R. T. Jones (1940), incompressible (0.165, 0.335, 0.0455, 0.3). L-B 1989 used
+        0.3, 0.7, 0.14, 0.53, fitted to compressible helicopter data.
+    Tp
+        Leading-edge pressure lag. 1.7 (L-B 1989; OpenFAST, CACTUS defaults).
+    Tf
+        Trailing-edge separation-point lag. 3.0 (L-B 1989; OpenFAST T_f0).
+    Tv
+        Vortex-lift decay. 6.0 (L-B 1989; OpenFAST T_V0).
+    Tvl
+        Vortex passage time over the chord. 11.0 (OpenFAST and CACTUS defaults).
+    St
+        Strouhal number of vortex re-shedding. 0.19 (L-B 1989).
+    cn1
+        Critical lagged normal force for leading-edge separation; None derives it from the
+        static table: the static ``CN`` where the static chordwise force peaks, i.e. at the loss
+        of chord force at stall onset (L-B 1989; AeroDyn manual). [-]
+    cutout_deg, cutout_delta_deg
+        The dynamic output blends to static over ``[cutout - delta, cutout]`` in ``|alpha|``
+        (OpenFAST UA_BlendSteady defaults 45 and 5). [deg]
+    alpha_max_deg
+        Largest angle the model states see (surrogate limit; CACTUS disables vortex shedding
+        above 50 deg). [deg]
+    min_speed_m_s
+        Floor on ``U`` in the impulsive and pitch-rate terms (they scale with ``1/U``). [m/s]
+    """
+
+    A1: float = 0.165
+    A2: float = 0.335
+    b1: float = 0.0455
+    b2: float = 0.3
+    Tp: float = 1.7
+    Tf: float = 3.0
+    Tv: float = 6.0
+    Tvl: float = 11.0
+    St: float = 0.19
+    cn1: float | None = None
+    cutout_deg: float = 45.0
+    cutout_delta_deg: float = 5.0
+    alpha_max_deg: float = 50.0
+    min_speed_m_s: float = 0.1
+
+    def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):
+            v = getattr(self, f.name)
+            if v is None:
+                continue
+            if not np.isfinite(v) or (v <= 0 and f.name not in ("A1", "A2")) or v < 0:
+                raise UserInputError(f"L-B constant {f.name} must be finite and > 0 (got {v})")
+        if self.A1 + self.A2 >= 1.0:
+            raise UserInputError(f"L-B constants need A1 + A2 < 1 (got {self.A1 + self.A2})")
+        if not self.cutout_delta_deg < self.cutout_deg <= self.alpha_max_deg <= 90:
+            raise UserInputError(
+                "L-B constants need cutout_delta_deg < cutout_deg <= alpha_max_deg <= 90"
+            )
+
+    @classmethod
+    def from_overrides(cls, overrides: dict[str, float] | None) -> LBConstants:
+        """Defaults with some values replaced; unknown names are an error naming the key."""
+        if not overrides:
+            return cls()
+        names = {f.name for f in dataclasses.fields(cls)}
+        bad = sorted(set(overrides) - names)
+        if bad:
+            raise UserInputError(
+                f"unknown L-B constant(s) {', '.join(bad)}; valid: {', '.join(sorted(names))}"
+            )
+        return cls(**overrides)
+
+
+# --------------------------------------------------------------------------------------------
+# Section data derived from the static table
+# --------------------------------------------------------------------------------------------
+
+#: Grid step of the derived lookup tables (every Sheldahl & Klimas angle lies on it). [deg]
+GRID_DEG = 0.1
+#: Below this angle the chordwise-suction ratio r is held constant (0/0 at 0 deg). [deg]
+R_HOLD_DEG = 2.0
+#: Below this angle the flow is taken as attached, f = 1 (the Kirchhoff inversion is 0/0 at
+#: 0 deg and amplifies any offset of measured data); the residual R_n keeps the static CN. [deg]
+F_HOLD_DEG = 3.0
+
+
+@dataclass(frozen=True, eq=False)
+class LBSectionData:
+    """Quantities derived from a static table for the L-B kernel (on a uniform angle grid).
+
+    Attributes
+    ----------
+    cn_alpha
+        Normal-force slope (least squares, 0-8 deg). [1/rad]
+    lift_slope
+        Lift slope, used in the Helmbold ratio. [1/rad]
+    cn1
+        Critical normal force for leading-edge separation. [-]
+    alpha_cn1_deg
+        Static angle at which ``cn1`` was taken (None when given). [deg]
+    cd0
+        Drag at zero angle. [-]
+    dyn
+        ``[4, n]`` rows f, r, R_n, R_c on ``0 .. alpha_dyn_max`` in steps of ``h``.
+    stat
+        ``[2, m]`` static cn, cc on ``0 .. alpha_table_max`` in steps of ``h``.
+    h
+        Grid step. [rad]
+    """
+
+    section: SectionTable
+    cn_alpha: float
+    lift_slope: float
+    cn1: float
+    alpha_cn1_deg: float | None
+    cd0: float
+    dyn: NDArray[np.float64]
+    stat: NDArray[np.float64]
+    h: float
+
+    @property
+    def alpha_grid_deg(self) -> NDArray[np.float64]:
+        """Angles of the ``dyn`` rows. [deg]"""
+        return np.arange(self.dyn.shape[1]) * GRID_DEG
+
+    @property
+    def f(self) -> NDArray[np.float64]:
+        """Static separation point on the grid. [-]"""
+        return self.dyn[0]
+
+
+def _kirchhoff(f):
+    return 0.25 * (1.0 + np.sqrt(f)) ** 2
+
+
+@lru_cache(maxsize=32)
+def prepare_section(section: SectionTable, constants: LBConstants) -> LBSectionData:
+    """Derive the L-B section quantities (CN_alpha, CN1, f, r and residual curves).
+
+    Parameters
+    ----------
+    section
+        Static table; must be symmetric (cambered sections are not implemented).
+    constants
+        Model constants.
+
+    Returns
+    -------
+    LBSectionData
+    """
+    if not section.symmetric:
+        raise NotImplementedPhysicsError(
+            f"Leishman-Beddoes model: section '{section.name}' is not symmetric; cambered "
+            "sections (alpha_0 != 0) are not implemented"
+        )
+    h = np.deg2rad(GRID_DEG)
+    n_stat = int(np.floor(section.alpha_max_deg / GRID_DEG + 1e-9)) + 1
+    a_stat = np.arange(n_stat) * h
+    cn_st, cc_st = section.normal_chordwise(a_stat)
+    dyn_max = min(constants.alpha_max_deg, section.alpha_max_deg)
+    n_dyn = int(np.floor(dyn_max / GRID_DEG + 1e-9)) + 1
+    a = a_stat[:n_dyn]
+    cn, cc = cn_st[:n_dyn], cc_st[:n_dyn]
+    cna = section.normal_slope
+    if not cna > 0:
+        raise UserInputError(f"section '{section.name}': normal-force slope {cna:.3g} is not > 0")
+    cd0 = section.cd0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = np.where(a > 0, cn / (cna * a), 1.0)
+    s = np.clip(2.0 * np.sqrt(np.maximum(ratio, 0.0)) - 1.0, 0.0, 1.0)
+    f = s * s
+    f[a < np.deg2rad(F_HOLD_DEG)] = 1.0
+    rn = cn - cna * a * _kirchhoff(f)
+    i_hold = int(round(R_HOLD_DEG / GRID_DEG))
+    i_hold = min(i_hold, n_dyn - 1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r = (cc + cd0 * np.cos(a)) / (cna * a * a)
+    r[:i_hold] = r[i_hold]
+    rc = cc + cd0 * np.cos(a) - cna * a * a * r
+    if constants.cn1 is not None:
+        cn1, a_cn1 = float(constants.cn1), None
+    else:
+        upto = min(n_dyn, int(round(35.0 / GRID_DEG)) + 1)
+        i = int(np.argmax(cc[:upto]))
+        cn1, a_cn1 = float(cn[i]), float(i * GRID_DEG)
+    return LBSectionData(
+        section=section,
+        cn_alpha=float(cna),
+        lift_slope=float(section.lift_slope),
+        cn1=cn1,
+        alpha_cn1_deg=a_cn1,
+        cd0=float(cd0),
+        dyn=np.ascontiguousarray(np.vstack([f, r, rn, rc])),
+        stat=np.ascontiguousarray(np.vstack([cn_st, cc_st])),
+        h=float(h),
+    )
+
+
+# --------------------------------------------------------------------------------------------
+# State
+# --------------------------------------------------------------------------------------------
+
+# rows of the state array
+(
+    _FRESH,
+    _AC,
+    _W,
+    _Q,
+    _X,
+    _Y,
+    _DP,
+    _CNP,
+    _DF,
+    _FP,
+    _DR,
+    _RP,
+    _CNV,
+    _CV,
+    _TAU,
+) = range(15)
+N_STATE = 15
+
+
+@dataclass
+class LBState:
+    """Per-section memory of the L-B model, carried from one chunk of a record to the next.
+
+    ``values`` is a ``[15, n_batch]`` array (flag ``fresh``, previous 3/4-chord angle, normal
+    velocity and pitch rate, deficiency states X, Y, D_p, D_f, D_r, previous CN_P, f', r', C_V,
+    vortex lift CN_v and vortex clock tau_v). A fresh section starts from the steady state.
+    """
+
+    values: NDArray[np.float64]
+
+    @classmethod
+    def new(cls, n_batch: int) -> LBState:
+        """A state in which every section starts fresh (steady) at its first step."""
+        v = np.zeros((N_STATE, int(n_batch)))
+        v[_FRESH] = 1.0
+        return cls(v)
+
+    @property
+    def n_batch(self) -> int:
+        """Number of sections."""
+        return self.values.shape[1]
+
+    def copy(self) -> LBState:
+        """An independent copy."""
+        return LBState(self.values.copy())
+
+
+# --------------------------------------------------------------------------------------------
+# Compiled kernel
+# --------------------------------------------------------------------------------------------
+
+# rows of the parameter vector
+(
+    _PA1,
+    _PA2,
+    _PB1,
+    _PB2,
+    _PTP,
+    _PTF,
+    _PTV,
+    _PTVL,
+    _PST,
+    _PCNA,
+    _PCN1,
+    _PCD0,
+    _PAMAX,
+    _PH,
+    _PBL1,
+    _PBL2,
+    _PUMIN,
+) = range(17)
+N_PAR = 17
+
+_BLOCK = 512
+
+
+@numba.njit(cache=True, fastmath=False, inline="always")
+def _interp(tab, row, x, inv_h, nmax):
+    t = x * inv_h
+    i = int(t)
+    if i >= nmax - 1:
+        return tab[row, nmax - 1]
+    t -= i
+    return tab[row, i] + t * (tab[row, i + 1] - tab[row, i])
+
+
+@numba.njit(cache=True, inline="always")
+def _expm(x):
+    """exp(-x) for x >= 0: Taylor series (error < 3e-12) below 0.25, libm above."""
+    if x < 0.25:
+        return 1.0 - x * (
+            1.0
+            - x
+            * (
+                0.5
+                - x
+                * (
+                    1.0 / 6.0
+                    - x
+                    * (
+                        1.0 / 24.0
+                        - x
+                        * (
+                            1.0 / 120.0
+                            - x * (1.0 / 720.0 - x * (1.0 / 5040.0 - x * (1.0 / 40320.0)))
+                        )
+                    )
+                )
+            )
+        )
+    return np.exp(-x)
+
+
+@numba.njit(cache=True, fastmath=True)
+def _lb_block(
+    b0,
+    b1,
+    alpha,
+    speed,
+    qrate,
+    has_q,
+    wet,
+    has_wet,
+    dt,
+    chord,
+    kh,
+    inv_pia,
+    par,
+    dyn,
+    stat,
+    st,
+    mode,
+    cn_o,
+    cc_o,
+    cl_o,
+    cd_o,
+    acc,
+):
+    nt = alpha.shape[0]
+    A1 = par[_PA1]
+    A2 = par[_PA2]
+    b1c = par[_PB1]
+    b2c = par[_PB2]
+    Tp = par[_PTP]
+    Tf0 = par[_PTF]
+    Tv0 = par[_PTV]
+    Tvl = par[_PTVL]
+    St = par[_PST]
+    cna = par[_PCNA]
+    cn1 = par[_PCN1]
+    cd0 = par[_PCD0]
+    amax = par[_PAMAX]
+    inv_h = 1.0 / par[_PH]
+    bl1 = par[_PBL1]
+    bl2 = par[_PBL2]
+    umin = par[_PUMIN]
+    ndyn = dyn.shape[1]
+    nstat = stat.shape[1]
+    pi = np.pi
+    inv_dt = 1.0 / dt
+    hb1 = 0.5 * b1c
+    hb2 = 0.5 * b2c
+    hinv_tp = 0.5 / Tp
+    hinv_tf = 0.5 / Tf0
+    hinv_tv = 0.5 / Tv0
+    inv_cna = 1.0 / cna
+    for n in range(nt):
+        for b in range(b0, b1):
+            c = chord[b]
+            inv_c = 1.0 / c
+            if has_wet and not wet[n, b]:
+                st[_FRESH, b] = 1.0
+                if mode == 0:
+                    cn_o[n, b] = 0.0
+                    cc_o[n, b] = 0.0
+                    cl_o[n, b] = 0.0
+                    cd_o[n, b] = 0.0
+                else:
+                    acc[4, b] += 1.0
+                continue
+            u = speed[n, b]
+            a = alpha[n, b]
+            # wrap into (-pi, pi]
+            if a > pi or a <= -pi:
+                a = a - 2.0 * pi * np.floor((a + pi) / (2.0 * pi))
+                if a <= -pi:
+                    a += 2.0 * pi
+            aa = abs(a)
+            sg = 1.0 if a >= 0.0 else -1.0
+            m = aa
+            if pi - aa < m:
+                m = pi - aa
+            if amax < m:
+                m = amax
+            a_s = sg * m
+            ca = np.cos(a)
+            sa = np.sin(a)
+            ue = u if u > umin else umin
+            q = qrate[n, b] if has_q else 0.0
+            inv_ue = 1.0 / ue
+            ac = a_s + 0.5 * c * q * inv_ue
+            w = u * (sa if m == aa else np.sin(a_s))
+            fresh = st[_FRESH, b] > 0.5
+            if fresh:
+                st[_AC, b] = ac
+                st[_W, b] = w
+                st[_Q, b] = q
+                st[_X, b] = 0.0
+                st[_Y, b] = 0.0
+                st[_DP, b] = 0.0
+                st[_DF, b] = 0.0
+                st[_DR, b] = 0.0
+                st[_CNV, b] = 0.0
+                st[_TAU, b] = 0.0
+            ds = 2.0 * u * dt * inv_c
+            da = ac - st[_AC, b]
+            # attached flow, circulatory
+            h1 = _expm(hb1 * ds)
+            h2 = _expm(hb2 * ds)
+            xx = st[_X, b] * h1 * h1 + A1 * da * h1
+            yy = st[_Y, b] * h2 * h2 + A2 * da * h2
+            ae = ac - xx - yy
+            cnc = cna * ae
+            # impulsive (apparent mass, incompressible)
+            cni = (
+                (0.5 * pi * inv_dt)
+                * c
+                * inv_ue
+                * inv_ue
+                * ((w - st[_W, b]) + 0.25 * c * (q - st[_Q, b]))
+            )
+            cnp = cnc + cni
+            if fresh:
+                st[_CNP, b] = cnp
+            hp = _expm(hinv_tp * ds)
+            dp = st[_DP, b] * hp * hp + (cnp - st[_CNP, b]) * hp
+            cnpr = cnp - dp
+            af = cnpr * inv_cna
+            afa = abs(af)
+            sf = 1.0 if af >= 0.0 else -1.0
+            fp = _interp(dyn, 0, afa, inv_h, ndyn)
+            rp = _interp(dyn, 1, afa, inv_h, ndyn)
+            rn = sf * _interp(dyn, 2, afa, inv_h, ndyn)
+            rc = _interp(dyn, 3, afa, inv_h, ndyn)
+            if fresh:
+                st[_FP, b] = fp
+                st[_RP, b] = rp
+            sep = abs(cnpr) > cn1
+            incr = da * ac > 0.0
+            tau = st[_TAU, b]
+            # half-step rates 1 / (2 T)
+            rf = hinv_tf
+            rv = hinv_tv
+            if tau > 0.0 and tau <= Tvl:
+                rf = 2.0 * hinv_tf
+            elif tau > Tvl and tau <= 2.0 * Tvl:
+                rf = 0.25 * hinv_tf
+            if (not incr) and (not sep):
+                rf = 2.0 * hinv_tf
+                rv = 2.0 * hinv_tv
+            hf = _expm(rf * ds)
+            ef = hf * hf
+            dfs = st[_DF, b] * ef + (fp - st[_FP, b]) * hf
+            fpp = fp - dfs
+            if fpp < 0.0:
+                fpp = 0.0
+            elif fpp > 1.0:
+                fpp = 1.0
+            drs = st[_DR, b] * ef + (rp - st[_RP, b]) * hf
+            rpp = rp - drs
+            sq = np.sqrt(fpp)
+            kf = 0.25 * (1.0 + sq) * (1.0 + sq)
+            cnf = cnc * kf + rn + cni
+            ccf = cna * ae * ae * rpp + rc - cd0 * ca
+            # leading-edge vortex
+            cv = cnc * (1.0 - kf)
+            if fresh:
+                st[_CV, b] = cv
+            if sep:
+                tau += ds
+                if tau > Tvl + 2.0 * (1.0 - fpp) / St:
+                    tau = 0.0
+            elif tau > 0.0 and tau < Tvl:
+                tau += ds
+            else:
+                tau = 0.0
+            if tau >= Tvl:
+                rv = 2.0 * hinv_tv
+            hv = _expm(rv * ds)
+            cnv = st[_CNV, b] * hv * hv
+            if tau > 0.0 and tau < Tvl and incr:
+                cnv += (cv - st[_CV, b]) * hv
+            if cnv * ac < 0.0:
+                cnv = 0.0
+            cnd = cnf + cnv
+            ccd = ccf
+            # blend to static at high angles
+            if aa > bl1:
+                if aa >= bl2:
+                    wgt = 0.0
+                else:
+                    wgt = 0.5 * (1.0 + np.cos(pi * (aa - bl1) / (bl2 - bl1)))
+                cns = sg * _interp(stat, 0, aa, inv_h, nstat)
+                ccs = _interp(stat, 1, aa, inv_h, nstat)
+                cnd = wgt * cnd + (1.0 - wgt) * cns
+                ccd = wgt * ccd + (1.0 - wgt) * ccs
+            # finite span (Helmbold)
+            cl2 = cnd * ca + ccd * sa
+            cd2 = cnd * sa - ccd * ca
+            cl3 = kh[b] * cl2
+            cd3 = cd2 + cl3 * cl3 * inv_pia[b]
+            cn3 = cl3 * ca + cd3 * sa
+            cc3 = cl3 * sa - cd3 * ca
+            if mode == 0:
+                cn_o[n, b] = cn3
+                cc_o[n, b] = cc3
+                cl_o[n, b] = cl3
+                cd_o[n, b] = cd3
+            else:
+                f2 = u * u * c
+                fc = f2 * cc3
+                fn = f2 * cn3
+                acc[0, b] += fc
+                acc[1, b] += fc * fc
+                acc[2, b] += fn
+                acc[3, b] += fn * fn
+                acc[4, b] += 1.0
+                acc[5, b] += 1.0
+            # store
+            st[_FRESH, b] = 0.0
+            st[_AC, b] = ac
+            st[_W, b] = w
+            st[_Q, b] = q
+            st[_X, b] = xx
+            st[_Y, b] = yy
+            st[_DP, b] = dp
+            st[_CNP, b] = cnp
+            st[_DF, b] = dfs
+            st[_FP, b] = fp
+            st[_DR, b] = drs
+            st[_RP, b] = rp
+            st[_CNV, b] = cnv
+            st[_CV, b] = cv
+            st[_TAU, b] = tau
+
+
+@numba.njit(cache=True)
+def _lb_serial(
+    alpha,
+    speed,
+    qrate,
+    has_q,
+    wet,
+    has_wet,
+    dt,
+    chord,
+    kh,
+    inv_pia,
+    par,
+    dyn,
+    stat,
+    st,
+    mode,
+    cn_o,
+    cc_o,
+    cl_o,
+    cd_o,
+    acc,
+):  # noqa: E501
+    nb = alpha.shape[1]
+    for b0 in range(0, nb, _BLOCK):
+        b1 = min(b0 + _BLOCK, nb)
+        _lb_block(
+            b0,
+            b1,
+            alpha,
+            speed,
+            qrate,
+            has_q,
+            wet,
+            has_wet,
+            dt,
+            chord,
+            kh,
+            inv_pia,
+            par,
+            dyn,
+            stat,
+            st,
+            mode,
+            cn_o,
+            cc_o,
+            cl_o,
+            cd_o,
+            acc,
+        )  # noqa: E501
+
+
+@numba.njit(cache=True, parallel=True)
+def _lb_parallel(
+    alpha,
+    speed,
+    qrate,
+    has_q,
+    wet,
+    has_wet,
+    dt,
+    chord,
+    kh,
+    inv_pia,
+    par,
+    dyn,
+    stat,
+    st,
+    mode,
+    cn_o,
+    cc_o,
+    cl_o,
+    cd_o,
+    acc,
+):  # noqa: E501
+    nb = alpha.shape[1]
+    nblk = (nb + _BLOCK - 1) // _BLOCK
+    for k in numba.prange(nblk):
+        b0 = k * _BLOCK
+        b1 = min(b0 + _BLOCK, nb)
+        _lb_block(
+            b0,
+            b1,
+            alpha,
+            speed,
+            qrate,
+            has_q,
+            wet,
+            has_wet,
+            dt,
+            chord,
+            kh,
+            inv_pia,
+            par,
+            dyn,
+            stat,
+            st,
+            mode,
+            cn_o,
+            cc_o,
+            cl_o,
+            cd_o,
+            acc,
+        )  # noqa: E501
+
+
+# --------------------------------------------------------------------------------------------
+# Public API
+# --------------------------------------------------------------------------------------------
+
+
+def _as_2d(x: ArrayLike, name: str, shape: tuple[int, int] | None = None) -> NDArray:
+    arr = np.asarray(x, dtype=float)
+    if arr.ndim == 1:
+        arr = arr[:, None]
+    if arr.ndim == 0 and shape is not None:
+        arr = arr.reshape(1, 1)
+    if arr.ndim != 2:
+        raise UserInputError(f"{name} must be a [n_steps, n_batch] array (got shape {arr.shape})")
+    if shape is not None and arr.shape != shape:
+        try:
+            arr = np.broadcast_to(arr, shape)
+        except ValueError:
+            raise UserInputError(
+                f"{name} has shape {arr.shape}, expected {shape} (n_steps, n_batch)"
+            ) from None
+    return np.ascontiguousarray(arr)
+
+
+def _per_batch(x: ArrayLike, name: str, n_batch: int) -> NDArray[np.float64]:
+    arr = np.asarray(x, dtype=float)
+    try:
+        arr = np.broadcast_to(arr, (n_batch,))
+    except ValueError:
+        raise UserInputError(
+            f"{name} must be a scalar or have n_batch = {n_batch} values"
+        ) from None
+    return np.ascontiguousarray(arr)
+
+
+def _setup(
+    alpha_rad,
+    speed_m_s,
+    dt_s,
+    chord_m,
+    section,
+    aspect_ratio,
+    submerged,
+    pitch_rate_rad_s,
+    constants,
+    state,
+    reynolds_number,
+):
+    alpha = _as_2d(alpha_rad, "alpha_rad")
+    shape = alpha.shape
+    speed = _as_2d(speed_m_s, "speed_m_s", shape)
+    if not np.all(np.isfinite(alpha)):
+        raise UserInputError("alpha_rad contains NaN or infinite values")
+    if not np.all(np.isfinite(speed)) or np.any(speed < 0):
+        raise UserInputError("speed_m_s must be finite and >= 0")
+    dt = float(dt_s)
+    if not dt > 0:
+        raise UserInputError(f"dt_s must be > 0 (got {dt_s})")
+    nb = shape[1]
+    chord = _per_batch(chord_m, "chord_m", nb)
+    if not np.all(chord > 0):
+        raise UserInputError("chord_m must be > 0")
+    ar = _per_batch(aspect_ratio, "aspect_ratio", nb)
+    if not np.all(ar > 0):
+        raise UserInputError("aspect_ratio must be > 0 (use numpy.inf for 2-D)")
+    if isinstance(constants, dict) or constants is None:
+        constants = LBConstants.from_overrides(constants)
+    sec = load_section(section, reynolds_number)
+    data = prepare_section(sec, constants)
+    sec.check_range(alpha)
+    if submerged is None:
+        wet, has_wet = np.ones((1, 1), dtype=np.bool_), False
+    else:
+        wet = np.ascontiguousarray(np.broadcast_to(np.asarray(submerged, dtype=np.bool_), shape))
+        has_wet = True
+    if pitch_rate_rad_s is None:
+        q, has_q = np.zeros((1, 1)), False
+    else:
+        q, has_q = _as_2d(pitch_rate_rad_s, "pitch_rate_rad_s", shape), True
+    if state is None:
+        state = LBState.new(nb)
+    elif state.n_batch != nb:
+        raise UserInputError(f"state has {state.n_batch} sections, inputs have {nb}")
+    kh = np.where(
+        np.isinf(ar), 1.0, helmbold_lift_ratio(np.where(np.isinf(ar), 1.0, ar), data.lift_slope)
+    )
+    inv_pia = np.where(np.isinf(ar), 0.0, 1.0 / (np.pi * np.where(np.isinf(ar), 1.0, ar)))
+    c = constants
+    par = np.zeros(N_PAR)
+    par[_PA1], par[_PA2], par[_PB1], par[_PB2] = c.A1, c.A2, c.b1, c.b2
+    par[_PTP], par[_PTF], par[_PTV], par[_PTVL], par[_PST] = c.Tp, c.Tf, c.Tv, c.Tvl, c.St
+    par[_PCNA], par[_PCN1], par[_PCD0] = data.cn_alpha, data.cn1, data.cd0
+    par[_PAMAX] = np.deg2rad(min(c.alpha_max_deg, sec.alpha_max_deg))
+    par[_PH] = data.h
+    par[_PBL1] = np.deg2rad(c.cutout_deg - c.cutout_delta_deg)
+    par[_PBL2] = np.deg2rad(c.cutout_deg)
+    par[_PUMIN] = c.min_speed_m_s
+    return alpha, speed, q, has_q, wet, has_wet, dt, chord, kh, inv_pia, par, data, state
+
+
+def leishman_beddoes(
+    alpha_rad: ArrayLike,
+    speed_m_s: ArrayLike,
+    dt_s: float,
+    chord_m: ArrayLike,
+    section: SectionTable | str = "naca0015",
+    aspect_ratio: ArrayLike = np.inf,
+    submerged: ArrayLike | None = None,
+    pitch_rate_rad_s: ArrayLike | None = None,
+    constants: LBConstants | dict[str, float] | None = None,
+    state: LBState | None = None,
+    reynolds_number: float | None = None,
+    parallel: bool = False,
+) -> ForceCoefficients:
+    """Leishman-Beddoes dynamic-stall force coefficients of a batch of sections.
+
+    Parameters
+    ----------
+    alpha_rad
+        Angle of attack at the quarter chord (pitch axis), between the relative inflow and the
+        chord, ``[n_steps, n_batch]`` (a 1-D array is one section). Any value; wrapped. [rad]
+    speed_m_s
+        Relative inflow speed, same shape (or broadcastable). [m/s]
+    dt_s
+        Time step. [s]
+    chord_m
+        Chord of each section, scalar or ``[n_batch]``. [m]
+    section
+        Static table or its name/CSV path (see :func:`~.airfoil.load_section`).
+    aspect_ratio
+        Effective aspect ratio for the Helmbold correction, scalar or ``[n_batch]``;
+        ``numpy.inf`` gives 2-D coefficients. [-]
+    submerged
+        Boolean ``[n_steps, n_batch]``; False gives zero force and restarts the state.
+    pitch_rate_rad_s
+        Nose-up rotation rate of the chord, ``[n_steps, n_batch]``; None for zero (the angle of
+        attack then varies by plunge/inflow only). [rad/s]
+    constants
+        :class:`LBConstants`, a dict of overrides, or None for the defaults.
+    state
+        :class:`LBState` to continue a record chunk by chunk: it is updated in place to the
+        state after the last step. None starts every section fresh (steady state at its first
+        step) and keeps no state.
+    reynolds_number
+        Re of a packaged table when ``section`` is a name. [-]
+    parallel
+        Run the batch on all numba threads (default one core).
+
+    Returns
+    -------
+    ForceCoefficients
+        Finite-span cn, cc, cl, cd, each ``[n_steps, n_batch]``. [-]
+    """
+    alpha, speed, q, has_q, wet, has_wet, dt, chord, kh, inv_pia, par, data, state = _setup(
+        alpha_rad, speed_m_s, dt_s, chord_m, section, aspect_ratio, submerged,
+        pitch_rate_rad_s, constants, state, reynolds_number,
+    )  # fmt: skip
+    out = [np.empty(alpha.shape) for _ in range(4)]
+    fn = _lb_parallel if parallel else _lb_serial
+    fn(alpha, speed, q, has_q, wet, has_wet, dt, chord, kh, inv_pia, par, data.dyn, data.stat,
+       state.values, 0, *out, np.zeros((N_ACC, 1)))  # fmt: skip
+    return ForceCoefficients(*out)
+
+
+def leishman_beddoes_stats(
+    alpha_rad: ArrayLike,
+    speed_m_s: ArrayLike,
+    dt_s: float,
+    chord_m: ArrayLike,
+    section: SectionTable | str = "naca0015",
+    aspect_ratio: ArrayLike = np.inf,
+    submerged: ArrayLike | None = None,
+    pitch_rate_rad_s: ArrayLike | None = None,
+    constants: LBConstants | dict[str, float] | None = None,
+    state: LBState | None = None,
+    stats: ForceStats | None = None,
+    reynolds_number: float | None = None,
+    parallel: bool = False,
+) -> ForceStats:
+    """Like :func:`leishman_beddoes`, but accumulates statistics instead of histories.
+
+    Feed a long record chunk by chunk, passing ``state`` and ``stats`` back in; nothing of size
+    ``n_steps`` is allocated beyond the inputs. The sums are of ``U^2 c cc`` and ``U^2 c cn``
+    (see :class:`~.forces.ForceStats`); the section thrust is ``1/2 rho ds`` times their mean.
+
+    Returns
+    -------
+    ForceStats
+        ``stats`` updated in place, or a new one: running sums per section.
+    """
+    alpha, speed, q, has_q, wet, has_wet, dt, chord, kh, inv_pia, par, data, state = _setup(
+        alpha_rad, speed_m_s, dt_s, chord_m, section, aspect_ratio, submerged,
+        pitch_rate_rad_s, constants, state, reynolds_number,
+    )  # fmt: skip
+    if stats is None:
+        stats = ForceStats(alpha.shape[1])
+    elif stats.n_batch != alpha.shape[1]:
+        raise UserInputError(f"stats has {stats.n_batch} sections, inputs have {alpha.shape[1]}")
+    dummy = np.zeros((1, 1))
+    fn = _lb_parallel if parallel else _lb_serial
+    fn(alpha, speed, q, has_q, wet, has_wet, dt, chord, kh, inv_pia, par, data.dyn, data.stat,
+       state.values, 1, dummy, dummy, dummy, dummy, stats.sums)  # fmt: skip
+    return stats

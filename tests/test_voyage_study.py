@@ -251,8 +251,11 @@ def test_abort_above_8m_replaced_and_counted(tmp_path):
     assert n_ab > 0
 
 
-def test_same_seed_same_results_whatever_jobs_and_chunks(calm_hindcast, tmp_path):
-    """One job vs two jobs (and other chunk sizes) give identical tables; a new seed differs."""
+def test_same_seed_same_results_whatever_chunks(tmp_path):
+    """Other chunk sizes give identical tables; a new seed differs; draws are nested.
+
+    (One vs two jobs through the CLI and Parquet: tests/test_cli_study.py.)
+    """
     hc = write_hindcast(
         tmp_path / "var.nc",
         hs=lambda t, la, lo: 1.5 + np.sin((t - t.min()).astype(float) / 3e14 + la / 7.0),
@@ -265,7 +268,7 @@ def test_same_seed_same_results_whatever_jobs_and_chunks(calm_hindcast, tmp_path
     )
     tabs = constant_tables(2000.0, 1200.0, 8e3, 0.01)
     a = run_study(study, tables=tabs, n_jobs=1)
-    b = run_study(study, tables=tabs, n_jobs=2, chunk_voyages=4)
+    b = run_study(study, tables=tabs, chunk_voyages=4)
     for name, df in a.tables().items():
         pd.testing.assert_frame_equal(df, b.tables()[name], check_exact=True, obj=name)
     c = run_study(override_study(study, seed=12), tables=tabs)

@@ -1,9 +1,294 @@
-"""Top-level study commands: `run`, `sweep`, `summary`, `plot`."""
+"""Top-level study commands: `run`, `sweep`, `summary`, `plot`.
+
+A thin layer over :mod:`wavefoil_routes.study`: parse options, show a progress bar, print the
+summary. No physics here.
+"""
 
 from __future__ import annotations
 
+import itertools
+import os
+from pathlib import Path
+
+import pandas as pd
 import typer
+import yaml
+
+from ..errors import UserInputError
+from ._common import MultiValueCommand, TableFormat, emit
+
+#: Summary columns printed at the end of a run (all columns are in summary.parquet).
+SHOWN = [
+    "route",
+    "direction",
+    "brake_power_kw",
+    "thrust_model",
+    "zero_thrust",
+    "n_voyages",
+    "n_aborted",
+    "mean_saving_pct",
+    "median_saving_pct",
+    "p10_saving_pct",
+    "p90_saving_pct",
+    "ci95_low_pct",
+    "ci95_high_pct",
+    "retracted_time_pct",
+    "emerged_time_pct",
+]
+
+#: Options that take several path tokens after one flag (``--hindcast a.nc b.nc``).
+_PATH_LIST_OPTIONS = {"--hindcast"}
+
+
+def _expand_path_lists(args: list[str]) -> list[str]:
+    """Rewrite ``--hindcast a b`` as ``--hindcast a --hindcast b``.
+
+    Tokens up to the next option are values, except a ``.yaml``/``.yml`` file, which is left
+    as the positional study file.
+    """
+    out: list[str] = []
+    i, n = 0, len(args)
+    while i < n:
+        tok = args[i]
+        if tok == "--":
+            out.extend(args[i:])
+            break
+        name, eq, value = tok.partition("=")
+        if name in _PATH_LIST_OPTIONS:
+            vals = [value] if eq else []
+            i += 1
+            if not eq and i < n:
+                vals.append(args[i])
+                i += 1
+            while (
+                i < n
+                and not args[i].startswith("-")
+                and not args[i].lower().endswith((".yaml", ".yml"))
+            ):
+                vals.append(args[i])
+                i += 1
+            for v in vals:
+                out += [name, v]
+            if not vals:
+                out.append(name)
+            continue
+        out.append(tok)
+        i += 1
+    return out
+
+
+class StudyCommand(MultiValueCommand):
+    """Numeric options take several values (``--brake-power-kw 686 1225``), and so does
+    ``--hindcast`` with paths."""
+
+    def parse_args(self, ctx, args: list[str]) -> list[str]:  # noqa: D102
+        return super().parse_args(ctx, _expand_path_lists(list(args)))
+
+
+class _Progress:
+    """A tqdm bar over voyages (on stderr), or nothing."""
+
+    def __init__(self, total: int, enabled: bool, desc: str = "voyages"):
+        self.bar = None
+        if enabled:
+            from tqdm.auto import tqdm
+
+            self.bar = tqdm(total=total, desc=desc, unit="voy", leave=False, dynamic_ncols=True)
+
+    def __call__(self, n: int) -> None:
+        if self.bar is not None:
+            self.bar.update(n)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+
+
+def _shown(summary: pd.DataFrame, extra: list[str] | None = None) -> pd.DataFrame:
+    cols = (extra or []) + [c for c in SHOWN if c in summary.columns]
+    df = summary[cols].copy()
+    for c in df.columns:
+        if c.endswith("_pct"):
+            df[c] = df[c].round(2 if c == "emerged_time_pct" else 1)
+    return df
+
+
+def _load(study_file: Path, n_voyages, seed, hindcast, brake_power_kw, sets=None):
+    from .. import study as api
+
+    study = api.load_study(study_file)
+    return api.override_study(
+        study,
+        n_voyages=n_voyages,
+        seed=seed,
+        brake_power_kw=brake_power_kw or None,
+        hindcast_files=hindcast or None,
+        **(sets or {}),
+    )
+
+
+def _run(study, out: Path, jobs: int, backend: str, scheduler: str | None, progress: bool):
+    from .. import study as api
+    from ..output import check_output_dir
+
+    check_output_dir(out)
+    units = api.study_units(study)
+    bar = _Progress(len(units) * study.n_voyages, progress)
+    try:
+        res = api.run_study(study, n_jobs=jobs, backend=backend, scheduler=scheduler, progress=bar)
+    finally:
+        bar.close()
+    res.write(out)
+    return res
+
+
+def _parse_sets(sets: list[str]) -> dict[str, list]:
+    """``KEY=V1,V2`` -> {KEY: [v1, v2]} (values parsed as YAML scalars)."""
+    grid: dict[str, list] = {}
+    for s in sets:
+        key, eq, vals = s.partition("=")
+        if not eq or not key or not vals:
+            raise UserInputError(f"--set {s!r}: expected KEY=VALUE[,VALUE...]")
+        grid[key.strip()] = [yaml.safe_load(v) for v in vals.split(",")]
+    return grid
 
 
 def register(app: typer.Typer) -> None:
     """Add the study commands to the top-level app."""
+
+    @app.command("run", cls=StudyCommand)
+    def run(
+        study_file: Path = typer.Argument(..., metavar="STUDY.yaml", help="Study config."),
+        out: Path = typer.Option(None, "--out", help="Output folder; default results/<name>."),
+        n_voyages: int = typer.Option(None, "--n-voyages", min=1, help="Voyages per cell."),
+        jobs: int = typer.Option(2, "--jobs", help="Worker processes (-1 = all cores)."),
+        seed: int = typer.Option(None, "--seed", min=0, help="Seed of the start-time draws."),
+        hindcast: list[str] = typer.Option(
+            None, "--hindcast", help="Hindcast files or globs replacing the study's: a.nc b.nc"
+        ),
+        brake_power_kw: list[float] = typer.Option(
+            None, "--brake-power-kw", help="Brake powers without foils [kW]: 686 1225 2150"
+        ),
+        backend: str = typer.Option("loky", "--backend", help="loky (local) or dask (cluster)."),
+        scheduler: str = typer.Option(
+            None, "--scheduler", help="Dask scheduler address, e.g. tcp://10.0.0.5:8786."
+        ),
+        progress: bool = typer.Option(True, "--progress/--no-progress", help="Progress bar."),
+        fmt: TableFormat = typer.Option(TableFormat.table, "--format", help="Summary format."),
+    ) -> None:
+        """Simulate a route study and write voyages/histograms/summary/convergence Parquet.
+
+        Prints the summary (one row per route, direction, brake power and foil variant).
+        """
+        study = _load(study_file, n_voyages, seed, hindcast, brake_power_kw)
+        out = out or Path("results") / study.name
+        res = _run(study, out, jobs, backend, scheduler, progress)
+        emit(_shown(res.summary), fmt)
+        typer.echo(f"wrote {out}/ (voyages, histograms, summary, convergence)", err=True)
+
+    @app.command("sweep", cls=StudyCommand)
+    def sweep(
+        study_file: Path = typer.Argument(..., metavar="STUDY.yaml", help="Study config."),
+        brake_power_kw: list[float] = typer.Option(
+            None, "--brake-power-kw", help="Brake powers replacing the study's list [kW]."
+        ),
+        sets: list[str] = typer.Option(
+            None,
+            "--set",
+            help="Sweep another key: --set retraction_hs_m=5,6,7 (dotted keys for nested ones; "
+            "repeat for a grid). Each point is its own run in OUT/<key>=<value>/.",
+        ),
+        out: Path = typer.Option(None, "--out", help="Output folder; default results/<name>."),
+        n_voyages: int = typer.Option(None, "--n-voyages", min=1, help="Voyages per cell."),
+        jobs: int = typer.Option(2, "--jobs", help="Worker processes (-1 = all cores)."),
+        seed: int = typer.Option(None, "--seed", min=0, help="Seed of the start-time draws."),
+        hindcast: list[str] = typer.Option(
+            None, "--hindcast", help="Hindcast files or globs replacing the study's."
+        ),
+        backend: str = typer.Option("loky", "--backend", help="loky (local) or dask (cluster)."),
+        scheduler: str = typer.Option(None, "--scheduler", help="Dask scheduler address."),
+        progress: bool = typer.Option(True, "--progress/--no-progress", help="Progress bar."),
+        fmt: TableFormat = typer.Option(TableFormat.table, "--format", help="Summary format."),
+    ) -> None:
+        """Run a study over lists of values: the powers given, and any --set KEY=V1,V2 grid.
+
+        The brake powers are a dimension of every study, so ``--brake-power-kw`` replaces the
+        study's list in one run. Each point of a ``--set`` grid is a separate run in its own
+        sub-folder; the combined summary (one column per swept key) is written to
+        OUT/summary.parquet and printed.
+        """
+        from ..output import write_tables
+
+        grid = _parse_sets(sets or [])
+        base = _load(study_file, n_voyages, seed, hindcast, brake_power_kw)
+        out = out or Path("results") / base.name
+        if not grid:
+            res = _run(base, out, jobs, backend, scheduler, progress)
+            emit(_shown(res.summary), fmt)
+            typer.echo(f"wrote {out}/", err=True)
+            return
+        keys = list(grid)
+        points = list(itertools.product(*(grid[k] for k in keys)))
+        studies = []  # validate every point before running any
+        for values in points:
+            study = _load(
+                study_file,
+                n_voyages,
+                seed,
+                hindcast,
+                brake_power_kw,
+                dict(zip(keys, values, strict=True)),
+            )
+            sub = "_".join(f"{k}={v}" for k, v in zip(keys, values, strict=True))
+            studies.append((values, study, out / sub.replace(os.sep, "-")))
+        frames = []
+        for values, study, sub_out in studies:
+            typer.echo(f"sweep point {sub_out.name}", err=True)
+            res = _run(study, sub_out, jobs, backend, scheduler, progress)
+            s = res.summary.copy()
+            for k, v in zip(keys, values, strict=True):
+                s.insert(0, k, v)
+            frames.append(s)
+        combined = pd.concat(frames, ignore_index=True)
+        write_tables(out, {"summary": combined}, base.model_dump(mode="json"), {"sweep": grid})
+        emit(_shown(combined, keys), fmt)
+        typer.echo(f"wrote {out}/ ({len(points)} runs and the combined summary)", err=True)
+
+    @app.command("summary")
+    def summary(
+        out_dir: Path = typer.Argument(..., metavar="DIR", help="Output folder of a run."),
+        all_columns: bool = typer.Option(False, "--all", help="Every summary column."),
+        fmt: TableFormat = typer.Option(TableFormat.table, "--format", help="Output format."),
+    ) -> None:
+        """Print the summary table of a finished run (from DIR/summary.parquet)."""
+        from ..output import TABLE_FILES, read_table
+
+        df = read_table(Path(out_dir) / TABLE_FILES["summary"])
+        if all_columns:
+            emit(df, fmt)
+            return
+        sweep_cols = [c for c in df.columns if c not in SHOWN and c in _sweep_keys(df)]
+        emit(_shown(df, sweep_cols), fmt)
+
+    @app.command("plot")
+    def plot(
+        out_dir: Path = typer.Argument(..., metavar="DIR", help="Output folder of a run."),
+        to: Path = typer.Option(None, "--to", help="Folder for the PNGs; default DIR/plots."),
+    ) -> None:
+        """Write the saving histograms (Figs. 17-20) and convergence plots (Fig. 21) as PNG."""
+        from .. import study as api
+        from ..plots import plot_study
+
+        res = api.read_results(out_dir)
+        if res.histograms.empty:
+            raise UserInputError(f"{out_dir}: no histograms.parquet (a sweep folder? plot a run)")
+        files = plot_study(
+            res.histograms, res.summary, res.convergence, to or Path(out_dir) / "plots"
+        )
+        for f in files:
+            typer.echo(str(f))
+
+
+def _sweep_keys(df: pd.DataFrame) -> list[str]:
+    sweep = df.attrs.get("sweep")
+    return list(sweep) if isinstance(sweep, dict) else []

@@ -207,14 +207,20 @@ class ShipPhysics:
         """Bind the package's resistance, wind and power models to a ship config.
 
         ``v_max_m_s`` defaults to the speed at Froude number 0.45 on Lpp, far above any speed a
-        displacement ship reaches at its installed power.
+        displacement ship reaches at its installed power, or the last speed of a tabulated
+        resistance curve if lower. The study clips it further to the tables' speed range.
         """
         from ..constants import G
-        from ..ship.resistance import calm_water_resistance, speed_for_power
+        from ..ship.resistance import (
+            calm_water_resistance,
+            calm_water_speed_limit,
+            speed_for_power,
+        )
         from ..ship.wind import wind_resistance
 
         if v_max_m_s is None:
             v_max_m_s = 0.45 * float(np.sqrt(G * ship.hull.lpp_m))
+            v_max_m_s = min(v_max_m_s, float(calm_water_speed_limit(ship)))
 
         def calm(v: np.ndarray) -> np.ndarray:
             return calm_water_resistance(ship, v)

@@ -1,0 +1,188 @@
+"""`wavefoil-routes run/sweep/summary/plot` on small hindcasts and tables written by the test.
+
+Checks the promises of the CLI: output files and their metadata, identical Parquet contents for
+1 and 2 jobs, and bad input (corrupt netCDF, missing variable, window outside the hindcast,
+unknown route, output folder not writable) exiting non-zero with a one-line message and no
+partial output.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pyarrow.parquet as pq
+import pytest
+import xarray as xr
+import yaml
+from test_voyage_study import SHIP_YAML, constant_tables, write_hindcast, write_study
+
+from wavefoil_routes.cli import main
+from wavefoil_routes.config import load_ship
+from wavefoil_routes.tables.store import table_path, write_atomic
+
+
+@pytest.fixture(scope="module")
+def env(tmp_path_factory):
+    """A folder with a mild-sea hindcast and constant performance tables for the case vessel."""
+    root = tmp_path_factory.mktemp("cli")
+    hc = write_hindcast(
+        root / "sea.nc",
+        hs=lambda t, la, lo: 1.0 + 0.5 * np.cos(la / 3.0),
+        tp=9.0,
+        wave_from=270.0,
+        u10=4.0,
+    )
+    tdir = root / "tables"
+    ds = constant_tables(2500.0, 1500.0, 10e3, 0.001).ds
+    write_atomic(ds, table_path(load_ship(SHIP_YAML), tdir))
+    return {"root": root, "hindcast": hc, "tables": tdir}
+
+
+def _study(env, folder: Path, **kw) -> Path:
+    folder.mkdir(parents=True, exist_ok=True)
+    kw.setdefault("tables", str(env["tables"]))
+    return write_study(folder, kw.pop("hindcast", env["hindcast"]), **kw)
+
+
+def _cli(args, capsys):
+    code = main([str(a) for a in args])
+    cap = capsys.readouterr()
+    return code, cap.out, cap.err
+
+
+def test_run_writes_tables_with_metadata_and_prints_summary(env, tmp_path, capsys):
+    """run: four Parquet files with the resolved config and version; the summary printed."""
+    study = _study(env, tmp_path / "s", n_voyages=4)
+    out = tmp_path / "out"
+    code, stdout, err = _cli(["run", study, "--out", out, "--jobs", "1", "--no-progress"], capsys)
+    assert code == 0, err
+    for name in ("voyages", "histograms", "summary", "convergence"):
+        assert (out / f"{name}.parquet").is_file()
+    meta = pq.read_schema(out / "summary.parquet").metadata
+    cfg = json.loads(meta[b"wavefoil_routes.study_config"])
+    assert cfg["n_voyages"] == 4 and cfg["seed"] == 11
+    assert cfg["time_step_min"] == 30.0  # resolved defaults are recorded
+    assert meta[b"wavefoil_routes.version"].decode()
+    assert "mean_saving_pct" in stdout and "forward" in stdout and "reverse" in stdout
+    assert not list(out.glob(".*tmp"))  # no temporary files left behind
+
+    code, stdout, _ = _cli(["summary", out, "--format", "csv"], capsys)
+    assert code == 0
+    lines = stdout.strip().splitlines()
+    assert lines[0].startswith("route,direction,brake_power_kw,thrust_model,zero_thrust")
+    assert len(lines) == 3
+
+    code, stdout, _ = _cli(["plot", out], capsys)
+    assert code == 0
+    pngs = sorted((out / "plots").glob("*.png"))
+    assert [p.name.split("_")[0] for p in pngs] == ["convergence", "histograms"]
+    assert all(p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in pngs)
+
+
+def test_overrides_and_one_vs_two_jobs_identical(env, tmp_path, capsys):
+    """--n-voyages/--seed/--brake-power-kw/--hindcast override the study; jobs 1 and 2 agree.
+
+    Parquet contents (the tables, not the timing metadata) are identical for 1 and 2 jobs.
+    """
+    study = _study(env, tmp_path / "s", n_voyages=50, routes=(("B", ["forward", "reverse"]),))
+    common = ["--n-voyages", 3, "--seed", 5, "--brake-power-kw", 1225, 2150, "--no-progress"]
+    hc = [env["hindcast"], str(env["hindcast"]).replace("sea.nc", "se?.nc")]  # path and glob
+    outs = []
+    for jobs in (1, 2):
+        out = tmp_path / f"j{jobs}"
+        code, _, err = _cli(
+            ["run", study, "--out", out, "--jobs", jobs, "--hindcast", *hc, *common], capsys
+        )
+        assert code == 0, err
+        outs.append(out)
+    for name in ("voyages", "histograms", "summary", "convergence"):
+        a = pq.read_table(outs[0] / f"{name}.parquet").replace_schema_metadata(None)
+        b = pq.read_table(outs[1] / f"{name}.parquet").replace_schema_metadata(None)
+        assert a.equals(b), name
+    voy = pq.read_table(outs[0] / "voyages.parquet").to_pandas()
+    assert sorted(voy["brake_power_kw"].unique()) == [1225.0, 2150.0]
+    assert voy.groupby(["direction", "brake_power_kw"]).size().eq(3).all()
+    # A different seed gives other voyages.
+    out = tmp_path / "seed6"
+    code, _, _ = _cli(["run", study, "--out", out, *common[:2], "--seed", 6, "--jobs", 1,
+                       "--no-progress"], capsys)  # fmt: skip
+    assert code == 0
+    other = pq.read_table(out / "voyages.parquet").to_pandas()
+    assert not np.array_equal(other["start_time_utc"].to_numpy()[:3],
+                              voy["start_time_utc"].to_numpy()[:3])  # fmt: skip
+
+
+def test_sweep_powers_and_a_key(env, tmp_path, capsys):
+    """sweep --brake-power-kw 686 2150 --set retraction_hs_m=0.7,6: two runs, combined summary."""
+    study = _study(env, tmp_path / "s", n_voyages=2, routes=(("B", ["forward"]),))
+    out = tmp_path / "sw"
+    code, stdout, err = _cli(
+        ["sweep", study, "--brake-power-kw", 686, 2150, "--set", "retraction_hs_m=0.7,6",
+         "--out", out, "--jobs", 1, "--no-progress"], capsys
+    )  # fmt: skip
+    assert code == 0, err
+    assert (out / "retraction_hs_m=0.7" / "voyages.parquet").is_file()
+    summ = pq.read_table(out / "summary.parquet").to_pandas()
+    assert len(summ) == 4 and set(summ["retraction_hs_m"]) == {0.7, 6}
+    # Hs on route B in this hindcast is 0.5-0.95 m: with a 0.7 m retraction limit the foils are
+    # retracted part of the time and save less than with the 6 m limit.
+    s = summ.set_index(["retraction_hs_m", "brake_power_kw"])["mean_saving_pct"]
+    assert (s.loc[0.7] < s.loc[6]).all()
+    assert "retraction_hs_m" in stdout
+
+
+def _bad_cases(env, tmp_path):
+    corrupt = tmp_path / "corrupt.nc"
+    corrupt.write_bytes(b"CDF\x01 this is not a netCDF file" * 10)
+    nohs = tmp_path / "nohs.nc"
+    xr.open_dataset(env["hindcast"]).drop_vars("swh").to_netcdf(nohs)
+    notdir = tmp_path / "afile"
+    notdir.write_text("x")
+    return {
+        "corrupt netCDF": (dict(hindcast=corrupt), "corrupt.nc", None),
+        "missing variable": (dict(hindcast=nohs), "wave", None),
+        "window outside the hindcast": (
+            dict(window=("1999-01-01T00:00:00", "2000-02-01T00:00:00")),
+            "window",
+            None,
+        ),
+        "unknown route": (dict(routes=(("C", ["forward"]),)), "unknown route 'C'", None),
+        "output folder not writable": ({}, "afile", notdir / "out"),
+    }
+
+
+@pytest.mark.parametrize(
+    "case",
+    [
+        "corrupt netCDF",
+        "missing variable",
+        "window outside the hindcast",
+        "unknown route",
+        "output folder not writable",
+    ],
+)
+def test_bad_input_exits_2_one_line_no_output(env, tmp_path, capsys, case):
+    """Exit code 2, a single stderr line naming the culprit, and no output folder."""
+    kw, expected, out = _bad_cases(env, tmp_path)[case]
+    study = _study(env, tmp_path / "s", n_voyages=2, **kw)
+    out = out or tmp_path / "out"
+    code, stdout, err = _cli(["run", study, "--out", out, "--jobs", 1, "--no-progress"], capsys)
+    assert code == 2
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: "), err
+    assert expected in lines[0]
+    assert not out.exists()
+    assert stdout == ""
+
+
+def test_summary_of_missing_folder_is_a_clear_error(tmp_path, capsys):
+    code, _, err = _cli(["summary", tmp_path / "nothing"], capsys)
+    assert code == 2 and "summary.parquet" in err and len(err.strip().splitlines()) == 1
+
+
+def test_study_yaml_written_by_helper_is_valid(env, tmp_path):
+    """The helper's YAML is a complete study (guards the tests above against a silent typo)."""
+    data = yaml.safe_load(_study(env, tmp_path / "s").read_text())
+    assert data["kind"] == "study" and data["tables"] == str(env["tables"])

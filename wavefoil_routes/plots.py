@@ -1,0 +1,168 @@
+"""Study plots: fuel-saving histograms (Figs. 17-20 of the route study) and convergence (Fig. 21).
+
+Each function takes the result tables as DataFrames (:mod:`wavefoil_routes.voyage.statistics`)
+and returns a matplotlib Figure; :func:`plot_study` writes every figure of a study as PNG files,
+atomically (temporary file, then :func:`os.replace`). Matplotlib runs on the non-interactive Agg
+backend: no display is needed.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg", force=False)
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+__all__ = ["histogram_figure", "convergence_figure", "plot_study", "save_png"]
+
+_VARIANT_KEYS = ["brake_power_kw", "thrust_model", "zero_thrust"]
+
+
+def _panel_title(row: pd.Series) -> str:
+    name = row.get("route_name") or ""
+    return f"{row['route']} {row['direction']}" + (f": {name}" if name else "")
+
+
+def _variant_text(power: float, model: str, zero: bool) -> str:
+    return f"{power:g} kW, {model}" + (", foil thrust set to zero" if zero else "")
+
+
+def histogram_figure(
+    histograms: pd.DataFrame, summary: pd.DataFrame | None = None
+) -> matplotlib.figure.Figure:
+    """Saving histograms of the cells of one brake power and foil variant, one panel per route.
+
+    Parameters
+    ----------
+    histograms : pandas.DataFrame
+        Rows of one (brake_power_kw, thrust_model, zero_thrust) of the histograms table.
+    summary : pandas.DataFrame, optional
+        Summary rows of the same cells; their mean saving is drawn and written in each panel.
+    """
+    cells = histograms.drop_duplicates(["route", "direction"]).sort_values(["route", "direction"])
+    n = len(cells)
+    ncol = 2 if n > 1 else 1
+    nrow = int(np.ceil(n / ncol))
+    fig, axes = plt.subplots(nrow, ncol, figsize=(5.2 * ncol, 3.4 * nrow), squeeze=False)
+    first = histograms.iloc[0]
+    for ax, (_, cell) in zip(axes.ravel(), cells.iterrows(), strict=False):
+        h = histograms[
+            (histograms["route"] == cell["route"]) & (histograms["direction"] == cell["direction"])
+        ]
+        lo, hi = h["bin_low_pct"].to_numpy(), h["bin_high_pct"].to_numpy()
+        ax.bar(lo, h["n_voyages"].to_numpy(), width=hi - lo, align="edge", color="#4c72b0",
+               edgecolor="white", linewidth=0.4)  # fmt: skip
+        used = h[h["n_voyages"] > 0]
+        if len(used):
+            ax.set_xlim(max(0.0, used["bin_low_pct"].min() - 2), used["bin_high_pct"].max() + 2)
+        ax.set_title(_panel_title(cell), fontsize=9)
+        ax.set_xlabel("fuel saving [%]")
+        ax.set_ylabel("voyages [-]")
+        if summary is not None:
+            s = summary[
+                (summary["route"] == cell["route"]) & (summary["direction"] == cell["direction"])
+            ]
+            if len(s):
+                m = float(s["mean_saving_pct"].iloc[0])
+                ax.axvline(m, color="#c44e52", lw=1.2)
+                ax.text(0.98, 0.95, f"mean {m:.1f} %\nn = {int(s['n_voyages'].iloc[0])}",
+                        transform=ax.transAxes, ha="right", va="top", fontsize=8)  # fmt: skip
+    for ax in axes.ravel()[n:]:
+        ax.set_visible(False)
+    fig.suptitle(
+        "Fuel saving per voyage, "
+        + _variant_text(first["brake_power_kw"], first["thrust_model"], bool(first["zero_thrust"])),
+        fontsize=10,
+    )
+    fig.tight_layout()
+    return fig
+
+
+def convergence_figure(convergence: pd.DataFrame) -> matplotlib.figure.Figure:
+    """Mean saving against the number of voyages, one line per route direction (Fig. 21).
+
+    The band is the mean plus and minus two standard errors of the first k savings.
+    """
+    fig, ax = plt.subplots(figsize=(6.4, 4.0))
+    first = convergence.iloc[0]
+    for (route, direction), g in convergence.groupby(["route", "direction"], sort=True):
+        g = g.sort_values("n_voyages")
+        k = g["n_voyages"].to_numpy()
+        m = g["mean_saving_pct"].to_numpy()
+        sem = np.nan_to_num(g["sem_pct"].to_numpy())
+        name = g["route_name"].iloc[0] if "route_name" in g else ""
+        (line,) = ax.plot(
+            k, m, lw=1.3, label=f"{route} {direction}" + (f" ({name})" if name else "")
+        )
+        ax.fill_between(k, m - 2 * sem, m + 2 * sem, color=line.get_color(), alpha=0.15, lw=0)
+    ax.set_xlabel("number of voyages [-]")
+    ax.set_ylabel("mean fuel saving [%]")
+    ax.set_title(
+        "Convergence of the mean saving, "
+        + _variant_text(first["brake_power_kw"], first["thrust_model"], bool(first["zero_thrust"])),
+        fontsize=10,
+    )
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    return fig
+
+
+def save_png(fig: matplotlib.figure.Figure, path: Path | str, dpi: int = 120) -> Path:
+    """Save a figure as PNG atomically and close it."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".png.tmp", dir=path.parent)
+    os.close(fd)
+    try:
+        fig.savefig(tmp, dpi=dpi, format="png")
+        os.replace(tmp, path)
+    finally:
+        plt.close(fig)
+        if os.path.exists(tmp):
+            os.remove(tmp)
+    return path
+
+
+def _stem(power: float, model: str, zero: bool) -> str:
+    return f"{power:g}kw_{model}" + ("_zero-thrust" if zero else "")
+
+
+def plot_study(
+    histograms: pd.DataFrame,
+    summary: pd.DataFrame,
+    convergence: pd.DataFrame | None,
+    out_dir: Path | str,
+) -> list[Path]:
+    """Write the histogram and convergence PNGs of a study, one per power and foil variant.
+
+    Files: ``histograms_<power>kw_<thrust model>[_zero-thrust].png`` and
+    ``convergence_<...>.png`` in ``out_dir``.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written.
+    """
+    out = Path(out_dir)
+    written = []
+    for (p, m, z), h in histograms.groupby(_VARIANT_KEYS, sort=True):
+        s = summary[
+            (summary["brake_power_kw"] == p)
+            & (summary["thrust_model"] == m)
+            & (summary["zero_thrust"] == z)
+        ]
+        fig = histogram_figure(h, s)
+        written.append(save_png(fig, out / f"histograms_{_stem(p, m, bool(z))}.png"))
+    if convergence is not None and len(convergence):
+        for (p, m, z), c in convergence.groupby(_VARIANT_KEYS, sort=True):
+            fig = convergence_figure(c)
+            written.append(save_png(fig, out / f"convergence_{_stem(p, m, bool(z))}.png"))
+    return written

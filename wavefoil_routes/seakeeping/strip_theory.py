@@ -28,8 +28,10 @@ STF diffraction force ``h = (i omega_e a + b) w``, with
 ``w = i omega exp(-i k x cos b) f_FK/(rho g 2b)``
 the incident vertical velocity reduced to the section's equivalent depth (the depth that gives
 the same Froude-Krylov force); ``F3 = int (f_FK + h)``,
-``F5 = -int x (f_FK + h) - U/(i omega_e) int h``. The lateral part of the STF diffraction
-integral (``n2 sin beta``) is neglected.
+``F5 = -int x (f_FK + h) - U/(i omega_e) int h - int z dp/dx dV``; the last term is the pitch
+moment of the longitudinal Froude-Krylov force (section-centroid approximation), which keeps the
+long-wave limit (pitch = wave slope) exact with ``C55 = rho g V GM_L``. The lateral part of the
+STF diffraction integral (``n2 sin beta``) is neglected.
 
 Negative encounter frequencies (following seas faster than the waves' phase... in the ship
 frame): the problem is solved at ``|omega_e|`` with the complex-conjugate incident wave and the
@@ -265,7 +267,27 @@ def solve_motions(
     w_orb = 1j * sgn[None] * w0[None] * phase * reduce  # incident vertical velocity at T*
     h = (1j * we[None] * a + b) * w_orb
     f3 = np.sum(wt * (f_fk + h), axis=0)
-    f5 = -np.sum(wt * x * (f_fk + h), axis=0) - u / (1j * we) * np.sum(wt * h, axis=0)
+    # moment of the longitudinal Froude-Krylov force, -int z dp/dx dV (keeps the long-wave pitch
+    # limit exact with C55 = rho g V GM_L): section centroid approximation
+    area = hull.area_m2.reshape(wt.shape)
+    dc = hull.kb_section_m.reshape(wt.shape)
+    kb_lat = ksb * hull.half_breadth_m.reshape(wt.shape)
+    lateral = np.sinc(kb_lat / np.pi)
+    m_fk_z = (
+        1j
+        * sgn[None]
+        * k[None]
+        * np.cos(beta)[None]
+        * rho
+        * g
+        * phase
+        * (-area * dc * np.exp(-kk * dc) * lateral)
+    )
+    f5 = (
+        -np.sum(wt * x * (f_fk + h), axis=0)
+        - u / (1j * we) * np.sum(wt * h, axis=0)
+        + np.sum(wt * m_fk_z, axis=0)
+    )
 
     if with_foils:
         ft = foil_terms(model.foils, u, we, w0, beta, sgn, rho, g)

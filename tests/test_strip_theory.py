@@ -1,0 +1,192 @@
+"""STF strip theory: Wigley hulls vs Journee (1992), limits, symmetry, foils (route study Fig. 7)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from wavefoil_routes.config import load_ship
+from wavefoil_routes.constants import KNOT, G
+from wavefoil_routes.foil.geometry import foil_sections
+from wavefoil_routes.seakeeping.foil_lift import theodorsen
+from wavefoil_routes.seakeeping.strip_theory import compute_raos, solve_motions, strip_model
+from wavefoil_routes.ship.hull import hull_from_offsets, hydrostatics
+
+L_W, T_W = 3.0, 0.1875
+
+
+@pytest.fixture(scope="module")
+def ship(configs):
+    return load_ship(configs / "ship" / "general_cargo.yaml")
+
+
+@pytest.fixture(scope="module")
+def journee(shared):
+    return pd.read_csv(
+        shared / "reference/hydro/validation/wigley_journee1992_selected.csv", comment="#"
+    )
+
+
+@pytest.fixture(scope="module")
+def wigley_models(shared):
+    """Strip models of Wigley III and IV from the shared offsets (fresh water, k_yy = 0.25 L)."""
+    off = pd.read_csv(shared / "reference/hydro/validation/wigley_journee_offsets.csv", comment="#")
+    out = {}
+    for v in ("III", "IV"):
+        o = off[off.hull == v]
+        df = pd.DataFrame({"x_m": o.x + 1.5, "z_m": T_W - o.z, "half_breadth_m": o.y})
+        hull = hull_from_offsets(df, T_W, L_W)
+        out[v] = strip_model(hull, 0.25 * L_W, rho=1000.0)
+    return out
+
+
+# Known misses, reported rather than hidden (strip theory vs the experiments).
+_KNOWN_MISS = {
+    ("10-IV", "pitch", 1.5): "zero-speed pitch of the wide Wigley IV 24 % low (strip theory)",
+    ("10-IV", "pitch", 2.0): "zero-speed pitch of the wide Wigley IV 18 % low (strip theory)",
+}
+
+
+def _cases():
+    import pathlib
+
+    path = pathlib.Path(__file__).resolve().parents[2] / "shared/reference/hydro/validation"
+    path = path / "wigley_journee1992_selected.csv"
+    if not path.is_file():
+        return [pytest.param(None, marks=pytest.mark.skip(reason="shared data absent"))]
+    ref = pd.read_csv(path, comment="#")
+    ref = ref[ref.quantity.isin(["A33pp", "B33pp", "heave", "pitch"])]
+    out = []
+    for row in ref.itertuples():
+        key = (row.table, row.quantity, round(float(row.x), 3))
+        marks = (
+            [pytest.mark.xfail(strict=True, reason=_KNOWN_MISS[key])] if key in _KNOWN_MISS else []
+        )
+        out.append(pytest.param(row, id=f"{row.table}-{row.quantity}-{row.x}", marks=marks))
+    return out
+
+
+@pytest.mark.parametrize("row", _cases())
+def test_wigley_vs_journee(row, wigley_models):
+    """Wigley III/IV vs Journee (1992), TU Delft report 0909, within 15 %.
+
+    Source of each value: shared/reference/hydro/validation/wigley_journee1992_selected.csv,
+    transcribed from the report's tables (2-III forced heave A33/B33 at Fn 0.3; 8-III heave RAO
+    at Fn 0.2/0.3, head seas; 10-III/IV zero-speed heave and pitch, pitch as
+    theta_a / (2 pi zeta_a / L)). Normalisations as stated in that file.
+    """
+    model = wigley_models[row.hull]
+    vol = hydrostatics(model.hull)["volume_m3"]
+    if row.quantity in ("A33pp", "B33pp"):
+        we = row.x * np.sqrt(G / L_W)
+        a, b = model.coefficients(np.array([we]))
+        a33 = np.sum(model.weights[:, None] * a, axis=0)[0]
+        b33 = np.sum(model.weights[:, None] * b, axis=0)[0]
+        val = (
+            a33 / (1000 * vol) if row.quantity == "A33pp" else b33 / (1000 * vol) * np.sqrt(L_W / G)
+        )
+    else:
+        lam = row.x * L_W
+        omega = np.sqrt(2 * np.pi * G / lam)
+        sol = solve_motions(model, row.Fn * np.sqrt(G * L_W), np.pi, omega)
+        val = abs(sol.heave) if row.quantity == "heave" else abs(sol.pitch) / (2 * np.pi / L_W)
+    assert float(val) == pytest.approx(row.value, rel=0.15)
+
+
+@pytest.mark.parametrize("speed_kn", [0.0, 9.0, 18.0])
+@pytest.mark.parametrize("heading_deg", [180.0, 135.0, 45.0])
+def test_long_wave_limits(ship, speed_kn, heading_deg):
+    """omega -> 0: the ship follows the surface, heave -> 1 and pitch -> k |cos beta| (slope).
+
+    At zero speed the pitch limit is exact (1 %). At speed the linear model keeps two static
+    pitch moments that do not vanish with omega: the Munk moment of STF (-U^2 A33 in the pitch
+    stiffness) and the lift of the bow foils at the angle of attack U eta5 (destabilising,
+    -x_f U dL/dw); both lower the pitch stiffness by a few per cent, hence 5 %.
+    """
+    omega = np.array([0.05])
+    ds = compute_raos(ship, [speed_kn * KNOT], [np.deg2rad(heading_deg)], omega, foils=True)
+    k = omega**2 / G
+    assert abs(ds.heave.values[0, 0, 0]) == pytest.approx(1.0, abs=0.01)
+    slope = k[0] * abs(np.cos(np.deg2rad(heading_deg)))
+    tol = 0.01 if speed_kn == 0 else 0.05
+    assert abs(ds.pitch.values[0, 0, 0]) == pytest.approx(slope, rel=tol)
+
+
+def test_short_wave_limit(ship):
+    """Waves much shorter than the ship (lambda = 7 m vs L = 100 m) excite almost nothing."""
+    ds = compute_raos(ship, np.array([0.0, 12.0]) * KNOT, np.deg2rad([180.0, 90.0]), [3.0], True)
+    k = 9.0 / G
+    assert np.all(np.abs(ds.heave.values) < 0.02)
+    assert np.all(np.abs(ds.pitch.values) < 0.02 * k)
+
+
+def test_port_starboard_symmetry(ship):
+    """Waves from port (beta) and starboard (-beta) give the same heave and pitch, foils on."""
+    omega = np.linspace(0.3, 1.5, 13)
+    h = np.deg2rad([30.0, 120.0, 160.0])
+    a = compute_raos(ship, [6.0], h, omega, foils=True)
+    b = compute_raos(ship, [6.0], -h, omega, foils=True)
+    np.testing.assert_allclose(a.heave.values, b.heave.values, rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(a.pitch.values, b.pitch.values, rtol=1e-10, atol=1e-12)
+
+
+def test_foils_no_effect_at_zero_speed(ship):
+    """Linear foil lift is proportional to U, so at 0 kn the RAOs are unchanged (paper Fig. 7)."""
+    omega = np.linspace(0.2, 1.6, 29)
+    h = np.deg2rad([180.0, 90.0, 30.0])
+    a = compute_raos(ship, [0.0], h, omega, foils=True)
+    b = compute_raos(ship, [0.0], h, omega, foils=False)
+    np.testing.assert_allclose(a.heave.values, b.heave.values, rtol=1e-12)
+    np.testing.assert_allclose(a.pitch.values, b.pitch.values, rtol=1e-12)
+
+
+@pytest.mark.parametrize("speed_kn", [9.0, 18.0])
+def test_foils_lower_rao_peaks(ship, speed_kn):
+    """Route study Fig. 7: with foils the head-sea responses are lower at 9 and 18 kn.
+
+    Over waves up to twice the ship length (omega >= 0.55 rad/s, where the response is dynamic;
+    longer waves tend to the quasi-static limits with and without foils): the pitch peak is
+    lower at both speeds and the heave peak at 18 kn. At 9 kn the bare-hull heave has no
+    resonant peak in that range (it falls monotonically from the long-wave value); there the
+    response energy int |H3|^2 d omega is compared instead. (At 9 kn the small secondary heave
+    hump near lambda = 0.7 L is some 9 % higher with foils, through the pitch coupling.)
+    """
+    omega = np.linspace(0.55, 1.6, 106)
+    kw = dict(speed_m_s=[speed_kn * KNOT], heading_rad=[np.pi], omega_rad_s=omega)
+    on = compute_raos(ship, foils=True, **kw)
+    off = compute_raos(ship, foils=False, **kw)
+    h_on, h_off = np.abs(on.heave.values.ravel()), np.abs(off.heave.values.ravel())
+    p_on, p_off = np.abs(on.pitch.values.ravel()), np.abs(off.pitch.values.ravel())
+    assert p_on.max() < 0.97 * p_off.max()
+    if speed_kn >= 18:
+        assert h_on.max() < 0.97 * h_off.max()
+    else:
+        assert np.trapezoid(h_on**2, omega) < 0.9 * np.trapezoid(h_off**2, omega)
+
+
+def test_theodorsen_values():
+    """Theodorsen's C(k) = F + iG: C(0) = 1, C(inf) = 1/2; k = 0.1: 0.832 - 0.172i,
+    k = 1: 0.539 - 0.100i (Theodorsen 1935 / Bisplinghoff, Ashley & Halfman table)."""
+    c = theodorsen([0.0, 0.1, 1.0, 1e4])
+    assert c[0] == 1.0
+    assert c[1] == pytest.approx(0.832 - 0.172j, abs=3e-3)
+    assert c[2] == pytest.approx(0.539 - 0.100j, abs=3e-3)
+    assert c[3] == pytest.approx(0.5, abs=1e-3)
+
+
+def test_foil_sections_geometry(ship):
+    """Sections add up to the planform (Table 2: 22.1 m2 per foil), slope 6 deg, mirror image."""
+    fs = foil_sections(ship)
+    assert fs.area_m2.sum() == pytest.approx(2 * 22.1, rel=1e-9)
+    assert fs.size == 2 * ship.foils.n_sections
+    port, stbd = fs.side == 1, fs.side == -1
+    np.testing.assert_allclose(fs.y_m[port], -fs.y_m[stbd])
+    np.testing.assert_allclose(fs.z_m[port], fs.z_m[stbd])
+    dz = np.diff(fs.z_m[port])
+    dy = np.diff(fs.y_m[port])
+    np.testing.assert_allclose(np.arctan2(-dz, dy), np.deg2rad(6.0))
+    np.testing.assert_allclose(np.linalg.norm(fs.normal, axis=1), 1.0)
+    # quarter chord 94.448 m forward of the AP (route study section 2)
+    hull_x_ap = fs.x_m[0] - 94.448
+    assert hull_x_ap < 0 and np.all(fs.z_m < 0)

@@ -59,10 +59,11 @@ class _NodeCache:
         self.arrays = {k: np.zeros((comp.time.size, 0), np.float32) for k in comp.arrays}
 
     def ensure(self, nodes: np.ndarray) -> None:
-        nodes = np.unique(np.asarray(nodes, dtype=np.int64))
-        missing = nodes[self.lookup[nodes] < 0]
-        if missing.size == 0:
+        nodes = np.asarray(nodes, dtype=np.int64)
+        unknown = self.lookup[nodes] < 0
+        if not np.any(unknown):
             return
+        missing = np.unique(nodes[unknown])
         ilat, ilon = np.divmod(missing, self.nlon)
         box_lat = slice(int(ilat.min()), int(ilat.max()) + 1)
         box_lon = slice(int(ilon.min()), int(ilon.max()) + 1)
@@ -107,6 +108,19 @@ def _nodes_within(comp: Component, lat: np.ndarray, lon: np.ndarray, radius_m: f
     return np.unique(np.concatenate(out))
 
 
+def _cell_index(axis: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """Index i of the cell [axis[i], axis[i+1]] holding x (clipped to the axis)."""
+    step = np.diff(axis)
+    if axis.size > 2 and np.all(np.abs(step - step[0]) <= 1e-9 * np.abs(step[0])):
+        i = np.floor((x - axis[0]) / step[0]).astype(np.int64)  # regular axis: arithmetic
+        i = np.clip(i, 0, axis.size - 2)
+        # guard against round-off at cell edges
+        i = np.where(x < axis[i], i - 1, i)
+        i = np.where(x >= axis[np.minimum(i + 1, axis.size - 1)], i + 1, i)
+        return np.clip(i, 0, axis.size - 2)
+    return np.clip(np.searchsorted(axis, x, side="right") - 1, 0, axis.size - 2)
+
+
 def _time_weights(comp: Component, t_ns: np.ndarray, lat: np.ndarray, lon: np.ndarray):
     ct = comp.time.astype("datetime64[ns]").astype(np.int64)
     bad = (t_ns < ct[0]) | (t_ns > ct[-1])
@@ -120,7 +134,7 @@ def _time_weights(comp: Component, t_ns: np.ndarray, lat: np.ndarray, lon: np.nd
     if ct.size == 1:
         zero = np.zeros(t_ns.shape, dtype=np.int64)
         return zero, zero, np.zeros(t_ns.shape)
-    i0 = np.clip(np.searchsorted(ct, t_ns, side="right") - 1, 0, ct.size - 2)
+    i0 = _cell_index(ct, t_ns)
     dt = (ct[i0 + 1] - ct[i0]).astype(float)
     w = (t_ns - ct[i0]).astype(float) / dt
     step = float(np.median(np.diff(ct)))
@@ -150,8 +164,8 @@ def _sample_component(
     n = lat.size
     if nlat >= 2 and nlon >= 2:
         inside = (lat >= glat[0]) & (lat <= glat[-1]) & (lon >= glon[0]) & (lon <= glon[-1])
-        i = np.clip(np.searchsorted(glat, lat, side="right") - 1, 0, nlat - 2)
-        j = np.clip(np.searchsorted(glon, lon, side="right") - 1, 0, nlon - 2)
+        i = _cell_index(glat, lat)
+        j = _cell_index(glon, lon)
         wy = np.clip((lat - glat[i]) / (glat[i + 1] - glat[i]), 0.0, 1.0)
         wx = np.clip((lon - glon[j]) / (glon[j + 1] - glon[j]), 0.0, 1.0)
         corners = [(i, j), (i, j + 1), (i + 1, j), (i + 1, j + 1)]
@@ -166,15 +180,17 @@ def _sample_component(
     out = {k: np.zeros(n) for k in comp.arrays}
     need_fallback = []
     if cols and cache.nodes.size:
+        ncol = cache.nodes.size
+        col = np.stack(cols)  # (4, n) cache columns of the corners
+        w_space = np.stack(cw)  # (4, n)
         for it, wlev in ((it0, 1.0 - wt), (it1, wt)):
-            level = {k: np.zeros(n) for k in comp.arrays}
-            ok = inside.copy()
-            for col, w in zip(cols, cw, strict=True):
-                for k in comp.arrays:
-                    level[k] += w * cache.arrays[k][it, col]
-            ok &= np.isfinite(level[key])
+            flat_idx = it[None, :] * ncol + col  # (4, n) into the (nt, ncol) arrays
+            corner_key = np.take(cache.arrays[key], flat_idx)
+            ok = inside & np.all(np.isfinite(corner_key), axis=0)
+            w = np.where(ok, wlev, 0.0)[None, :] * w_space
             for k in comp.arrays:
-                out[k] += np.where(ok, wlev * level[k], 0.0)
+                vals = corner_key if k == key else np.take(cache.arrays[k], flat_idx)
+                out[k] += np.where(ok, np.einsum("cn,cn->n", w, vals), 0.0)
             need_fallback.append((it, wlev, ~ok))
     else:
         need_fallback = [(it0, 1.0 - wt, np.ones(n, bool)), (it1, wt, np.ones(n, bool))]

@@ -63,7 +63,7 @@ def test_run_writes_tables_with_metadata_and_prints_summary(env, tmp_path, capsy
     meta = pq.read_schema(out / "summary.parquet").metadata
     cfg = json.loads(meta[b"wavefoil_routes.study_config"])
     assert cfg["n_voyages"] == 4 and cfg["seed"] == 11
-    assert cfg["time_step_min"] == 30.0  # resolved defaults are recorded
+    assert cfg["max_attempts_factor"] == 5.0  # resolved defaults are recorded
     assert meta[b"wavefoil_routes.version"].decode()
     assert "mean_saving_pct" in stdout and "forward" in stdout and "reverse" in stdout
     assert not list(out.glob(".*tmp"))  # no temporary files left behind

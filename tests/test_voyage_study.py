@@ -110,7 +110,12 @@ def write_study(
     window=("2000-01-01T00:00:00", "2000-03-01T00:00:00"),
     **extra,
 ) -> Path:
-    """A study YAML in ``folder`` using the repository's ship and routes."""
+    """A study YAML in ``folder`` using the repository's ship and routes.
+
+    Time steps of 2 h (not the default 30 min) keep the tests quick; no expected value in these
+    tests depends on the step (the last step of a voyage is shortened to end on the route end).
+    """
+    extra.setdefault("time_step_min", 120)
     data = {
         "kind": "study",
         "name": "test",

@@ -64,7 +64,7 @@ __all__ = [
 ]
 
 #: Joblib backends accepted by :func:`run_study`.
-BACKENDS = ("loky", "threading", "dask")
+BACKENDS = ("loky", "dask")
 
 _J_PER_KWH = 3.6e6
 
@@ -508,6 +508,7 @@ def _parallel_results(
     backend: str,
     scheduler: str | None,
     progress: Callable[[int], None] | None,
+    connect_timeout_s: float = 10.0,
 ):
     def tick(res: UnitResult) -> UnitResult:
         if progress is not None:
@@ -530,7 +531,11 @@ def _parallel_results(
                 "the dask backend needs the cluster extra: pip install 'wavefoil-routes[cluster]'"
             ) from None
         try:
-            client = Client(scheduler, timeout="10s") if scheduler else Client(processes=False)
+            client = (
+                Client(scheduler, timeout=f"{connect_timeout_s}s")
+                if scheduler
+                else Client(processes=False)
+            )
         except (OSError, TimeoutError) as exc:
             raise UserInputError(f"cannot reach the Dask scheduler {scheduler}: {exc}") from None
         try:
@@ -554,6 +559,7 @@ def run_study(
     tables: Any = None,
     chunk_voyages: int = 500,
     out_dir: Path | str | None = None,
+    connect_timeout_s: float = 10.0,
 ) -> StudyResults:
     """Run a route study: simulate every cell's voyages and compute the result tables.
 
@@ -563,7 +569,7 @@ def run_study(
         The study (a path is loaded with :func:`load_study`).
     n_jobs : int
         Worker processes for joblib (``-1`` = all cores); 1 runs in this process.
-    backend : {"loky", "threading", "dask"}
+    backend : {"loky", "dask"}
         Joblib backend. ``"dask"`` sends the tasks to the Dask cluster at ``scheduler`` through
         joblib's dask backend (needs the ``cluster`` extra and the hindcast, tables and configs
         at the same paths on the workers).
@@ -577,6 +583,8 @@ def run_study(
         Largest number of voyages per task; affects speed and memory, never the results.
     out_dir : path, optional
         If given, checked for writability before any work and the tables are written there.
+    connect_timeout_s : float
+        How long to wait for the Dask scheduler. [s]
 
     Returns
     -------
@@ -606,7 +614,10 @@ def run_study(
     units = study_units(study)
     tasks = [(u, s) for u in units for s in _chunks(study.n_voyages, chunk_voyages)]
     by_unit: dict[Unit, list[UnitResult]] = {u: [] for u in units}
-    for res in _parallel_results(tasks, study, tables, n_jobs, backend, scheduler, progress):
+    stream = _parallel_results(
+        tasks, study, tables, n_jobs, backend, scheduler, progress, connect_timeout_s
+    )
+    for res in stream:
         by_unit[res.meta["unit"]].append(res)
 
     frames = []

@@ -52,12 +52,9 @@ def main(argv: list[str] | None = None) -> int:
         typer.echo("aborted", err=True)
         return 1
     except Exception as exc:  # click's usage errors and anything unexpected
-        import click
-
-        # typer >= 0.16 vendors click: its usage errors are not click.ClickException instances.
-        if isinstance(exc, click.exceptions.ClickException) or (
-            hasattr(exc, "show") and isinstance(getattr(exc, "exit_code", None), int)
-        ):
+        # Recognised by duck typing: typer >= 0.16 vendors click (typer._click), and a fresh
+        # environment may have no separate `click` package at all.
+        if hasattr(exc, "show") and isinstance(getattr(exc, "exit_code", None), int):
             exc.show()
             return exc.exit_code
         raise

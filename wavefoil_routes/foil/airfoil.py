@@ -227,10 +227,15 @@ def _packaged_file(name: str) -> str:
 
 
 def _packaged_section(name: str, reynolds_number: float | None) -> SectionTable:
-    df = _packaged_frame(_packaged_file(name))
     re = DEFAULT_REYNOLDS if reynolds_number is None else float(reynolds_number)
     if not np.isfinite(re) or re <= 0:
         raise UserInputError(f"reynolds_number must be > 0 (got {reynolds_number!r})")
+    return _packaged_section_cached(name.strip().lower(), re)
+
+
+@lru_cache(maxsize=64)
+def _packaged_section_cached(name: str, re: float) -> SectionTable:
+    df = _packaged_frame(_packaged_file(name))
     res = np.sort(df["re"].unique().astype(float))
     tables = {r: g.sort_values("alpha_deg") for r, g in df.groupby("re")}
     alpha = tables[res[0]]["alpha_deg"].to_numpy(float)
@@ -244,7 +249,7 @@ def _packaged_section(name: str, reynolds_number: float | None) -> SectionTable:
         cl = (1 - w) * lo["cl"].to_numpy(float) + w * hi["cl"].to_numpy(float)
         cd = (1 - w) * lo["cd"].to_numpy(float) + w * hi["cd"].to_numpy(float)
     return SectionTable(
-        name=name.strip().lower(),
+        name=name,
         alpha_deg=alpha,
         cl=cl,
         cd=cd,
@@ -341,5 +346,14 @@ def load_section(name_or_path: str | Path, reynolds_number: float | None = None)
         return name_or_path
     s = str(name_or_path)
     if s.lower().endswith(".csv") or Path(s).is_file():
+        p = Path(s)
+        if p.is_file():  # cached on (path, size, mtime): kernels may be called chunk by chunk
+            st = p.stat()
+            return _read_csv_cached(str(p.resolve()), st.st_size, st.st_mtime_ns)
         return read_section_csv(s)
     return _packaged_section(s, reynolds_number)
+
+
+@lru_cache(maxsize=16)
+def _read_csv_cached(path: str, size: int, mtime_ns: int) -> SectionTable:
+    return read_section_csv(path)

@@ -94,6 +94,7 @@ def quasi_static(
 def quasi_static_stats(
     alpha_rad: ArrayLike,
     speed_m_s: ArrayLike,
+    dt_s: float,
     chord_m: ArrayLike,
     section: SectionTable | str = "naca0015",
     aspect_ratio: ArrayLike = np.inf,
@@ -107,6 +108,9 @@ def quasi_static_stats(
     ----------
     alpha_rad, speed_m_s
         ``[n_steps, n_batch]`` angle of attack [rad] and inflow speed [m/s].
+    dt_s
+        Time step (the model has no memory; accepted so that both models share one call
+        signature, and checked to be > 0). [s]
     chord_m
         Chord, scalar or ``[n_batch]``. [m]
     section, aspect_ratio, submerged, reynolds_number
@@ -118,6 +122,8 @@ def quasi_static_stats(
     -------
     ForceStats
     """
+    if not float(dt_s) > 0:
+        raise UserInputError(f"dt_s must be > 0 (got {dt_s})")
     a = np.asarray(alpha_rad, dtype=float)
     if a.ndim == 1:
         a = a[:, None]

@@ -1,0 +1,349 @@
+"""Leishman-Beddoes dynamic stall kernel (wavefoil_routes.foil.leishman_beddoes)."""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+import pandas as pd
+import pytest
+from scipy.integrate import quad
+from scipy.special import j0, j1, y0, y1
+
+from wavefoil_routes.errors import NotImplementedPhysicsError, UserInputError
+from wavefoil_routes.foil.airfoil import SectionTable, load_section
+from wavefoil_routes.foil.forces import ForceStats
+from wavefoil_routes.foil.leishman_beddoes import (
+    LBConstants,
+    LBState,
+    leishman_beddoes,
+    leishman_beddoes_stats,
+    prepare_section,
+)
+from wavefoil_routes.foil.quasi_static import quasi_static
+
+SEC = load_section("naca0015")
+A0 = prepare_section(SEC, LBConstants()).cn_alpha
+DYN = "reference/foil/dynamic_stall"
+
+
+# ---- independent references ------------------------------------------------------------------
+
+
+def theodorsen(k: float) -> complex:
+    """Theodorsen's function C(k) = H1(k) / (H1(k) + i H0(k)), Hankel functions of the second
+    kind, written with Bessel J and Y (Theodorsen 1935, NACA Report 496)."""
+    h1 = j1(k) - 1j * y1(k)
+    h0 = j0(k) - 1j * y0(k)
+    return complex(h1 / (h1 + 1j * h0))
+
+
+def wagner(s: float) -> float:
+    """Wagner's indicial lift function from Theodorsen's F = Re C(k):
+    phi(s) = 1/2 + (2/pi) int_0^inf (F(k) - 1/2) sin(k s) / k dk (Bisplinghoff, Ashley &
+    Halfman 1955, sec. 5-7); s in semichords."""
+
+    def f(k):
+        return (theodorsen(k).real - 0.5) / k
+
+    a, _ = quad(f, 1e-12, 40.0, weight="sin", wvar=s, limit=2000)
+    b, _ = quad(f, 40.0, np.inf, weight="sin", wvar=s, limit=2000)
+    return 0.5 + 2.0 / np.pi * (a + b)
+
+
+def _harmonic_response(signal, t, omega):
+    """Complex amplitude of the exp(i omega t) component over whole cycles."""
+    return 2.0 / len(t) * np.sum(signal * np.exp(-1j * omega * t))
+
+
+# ---- slow limit -------------------------------------------------------------------------------
+
+
+def test_slow_limit_returns_static_cn_and_cc():
+    """Reduced frequency 0.001, 1-deg oscillations about 0..60 deg (one section per mean, one
+    batch): CN and CC within 2 % of the static Sheldahl & Klimas Re 1e7 values (or 0.002 where
+    the static value is below 0.1), and CC < 0 at every integer angle 29..49 deg as the route
+    study states (sec. 4.4, Fig. 9)."""
+    means = np.deg2rad(np.arange(0.0, 61.0, 1.0))
+    c, u, k = 2.65, 6.0, 0.001
+    omega = 2 * k * u / c
+    n = 4000
+    t = np.arange(n) * (2 * np.pi / omega) / n
+    alpha = means[None, :] + np.deg2rad(1.0) * np.sin(omega * t)[:, None]
+    q = np.deg2rad(1.0) * omega * np.cos(omega * t)[:, None] * np.ones_like(means)
+    out = leishman_beddoes(alpha, u, t[1], c, SEC, np.inf, pitch_rate_rad_s=q)
+    cn_st, cc_st = SEC.normal_chordwise(alpha)
+    for got, ref in ((out.cn, cn_st), (out.cc, cc_st)):
+        tol = np.maximum(0.02 * np.abs(ref), np.where(np.abs(ref) < 0.1, 0.002, 0.0))
+        assert np.all(np.abs(got - ref) <= tol), np.max(np.abs(got - ref) - tol)
+    band = np.arange(29, 50)
+    # at the instant the oscillation passes its mean (t = 0 and half period)
+    assert np.all(out.cc[n // 2, band] < 0)
+    assert np.all(out.cc[0, band] < 0)
+    assert out.cc[n // 2, 28] > 0 and out.cc[n // 2, 50] > 0
+
+
+# ---- attached flow against potential theory ---------------------------------------------------
+
+
+@pytest.mark.parametrize("motion", ["pitch", "plunge"])
+def test_theodorsen_small_amplitude(motion):
+    """1-deg harmonic pitch about the quarter chord, or plunge, k = 0.05..0.5: the complex
+    normal-force response per unit alpha is within 5 % of Theodorsen's (1935) thin-aerofoil
+    result with the section's own lift slope a0: pitch about c/4
+    a0 C(k)(1 + i k) + i pi k - pi k^2 / 2; plunge (alpha = -hdot/U) a0 C(k) + i pi k."""
+    c, u, amp = 2.65, 6.0, np.deg2rad(1.0)
+    ks = np.array([0.05, 0.1, 0.2, 0.3, 0.5])
+    n_per, n_cyc = 800, 6
+    omegas = 2 * ks * u / c
+    periods = 2 * np.pi / omegas
+    for k, om, per in zip(ks, omegas, periods, strict=True):
+        dt = per / n_per
+        t = np.arange(n_cyc * n_per) * dt
+        alpha = amp * np.sin(om * t)
+        q = amp * om * np.cos(om * t) if motion == "pitch" else None
+        out = leishman_beddoes(alpha, u, dt, c, SEC, np.inf, pitch_rate_rad_s=q)
+        last = slice((n_cyc - 1) * n_per, n_cyc * n_per)
+        h = _harmonic_response(out.cn[last, 0], t[last], om) / _harmonic_response(
+            alpha[last], t[last], om
+        )
+        ck = theodorsen(k)
+        if motion == "pitch":
+            ref = A0 * ck * (1 + 1j * k) + 1j * np.pi * k - np.pi * k**2 / 2
+        else:
+            ref = A0 * ck + 1j * np.pi * k
+        assert abs(h - ref) / abs(ref) < 0.05, (k, h, ref)
+
+
+def test_wagner_step():
+    """Step of 0.5 deg at constant U: CN / CN(static) follows Wagner's function (computed
+    from Theodorsen's function, see `wagner`) within 5 % for s = 1..40 semichords."""
+    c, u = 2.0, 5.0
+    ds = 0.02
+    dt = ds * c / (2 * u)
+    n0, n = 10, 2100
+    alpha = np.where(np.arange(n) >= n0, np.deg2rad(0.5), 0.0)
+    out = leishman_beddoes(alpha, u, dt, c, SEC, np.inf)
+    s = (np.arange(n) - n0) * ds
+    cn_inf = SEC.normal_chordwise(np.deg2rad(0.5))[0]
+    for s_chk in (1.0, 2.0, 5.0, 10.0, 20.0, 40.0):
+        i = n0 + int(round(s_chk / ds))
+        assert out.cn[i, 0] / cn_inf == pytest.approx(wagner(s[i]), rel=0.05)
+
+
+# ---- symmetry, batch, chunks, emergence -------------------------------------------------------
+
+
+def _random_inputs(n_steps=600, n_batch=7, seed=3):
+    rng = np.random.default_rng(seed)
+    t = np.arange(n_steps)[:, None] * 0.04
+    alpha = np.zeros((n_steps, n_batch))
+    for _ in range(3):
+        alpha += rng.uniform(0.05, 0.35, n_batch) * np.sin(
+            rng.uniform(0.5, 2.0, n_batch) * t + rng.uniform(0, 6, n_batch)
+        )
+    speed = 5.0 + rng.uniform(0.5, 2, n_batch) * np.sin(0.7 * t + rng.uniform(0, 6, n_batch))
+    q = np.gradient(alpha, 0.04, axis=0) * rng.uniform(0, 1, n_batch)
+    return alpha, speed, q
+
+
+def test_symmetry_alpha_sign():
+    """Symmetric section (cl odd, cd even): alpha -> -alpha (and the pitch rate with it) gives
+    CN -> -CN and CC unchanged at every step, deep stall included."""
+    alpha, speed, q = _random_inputs()
+    p = leishman_beddoes(alpha, speed, 0.04, 2.4, SEC, 6.54, pitch_rate_rad_s=q)
+    m = leishman_beddoes(-alpha, speed, 0.04, 2.4, SEC, 6.54, pitch_rate_rad_s=-q)
+    assert np.abs(alpha).max() > np.deg2rad(35)  # the inputs do stall
+    np.testing.assert_allclose(m.cn, -p.cn, atol=1e-12)
+    np.testing.assert_allclose(m.cc, p.cc, atol=1e-12)
+
+
+def test_batch_equals_single_and_chunks_equal_whole():
+    """Each section of a batch gives exactly the numbers it gives alone, and a record cut in
+    chunks (state carried over) gives the same as one call."""
+    alpha, speed, q = _random_inputs()
+    chord = np.array([2.0, 2.2, 2.4, 2.6, 2.8, 3.0, 3.2])
+    full = leishman_beddoes(alpha, speed, 0.04, chord, SEC, 6.54, pitch_rate_rad_s=q)
+    for j in (0, 3, 6):
+        one = leishman_beddoes(
+            alpha[:, j], speed[:, j], 0.04, chord[j], SEC, 6.54, pitch_rate_rad_s=q[:, j]
+        )
+        np.testing.assert_array_equal(one.cn[:, 0], full.cn[:, j])
+        np.testing.assert_array_equal(one.cc[:, 0], full.cc[:, j])
+    st = LBState.new(7)
+    parts = [
+        leishman_beddoes(
+            alpha[a:b], speed[a:b], 0.04, chord, SEC, 6.54, pitch_rate_rad_s=q[a:b], state=st
+        )
+        for a, b in ((0, 150), (150, 151), (151, 600))
+    ]
+    np.testing.assert_array_equal(np.vstack([p.cc for p in parts]), full.cc)
+    par = leishman_beddoes(alpha, speed, 0.04, chord, SEC, 6.54, pitch_rate_rad_s=q, parallel=True)
+    np.testing.assert_array_equal(par.cn, full.cn)
+
+
+def test_out_of_water_zero_force_and_restart():
+    """Route study sec. 4.1: an emerged section has zero force; on re-entry its state restarts,
+    so from then on it equals a fresh run started at the re-entry step."""
+    alpha, speed, q = _random_inputs(n_batch=3)
+    wet = np.ones(alpha.shape, dtype=bool)
+    wet[200:260, 1] = False
+    out = leishman_beddoes(alpha, speed, 0.04, 2.5, SEC, 6.54, wet, pitch_rate_rad_s=q)
+    assert np.all(out.cn[200:260, 1] == 0) and np.all(out.cc[200:260, 1] == 0)
+    fresh = leishman_beddoes(
+        alpha[260:, 1], speed[260:, 1], 0.04, 2.5, SEC, 6.54, pitch_rate_rad_s=q[260:, 1]
+    )
+    np.testing.assert_array_equal(out.cc[260:, 1], fresh.cc[:, 0])
+    dry_free = leishman_beddoes(alpha, speed, 0.04, 2.5, SEC, 6.54, pitch_rate_rad_s=q)
+    np.testing.assert_array_equal(out.cc[:, [0, 2]], dry_free.cc[:, [0, 2]])
+
+
+def test_stats_match_histories():
+    """The streaming reducer gives the time means and standard deviations of U^2 c cc and
+    U^2 c cn that the full histories give (dry steps count as zero force)."""
+    alpha, speed, q = _random_inputs()
+    wet = np.ones(alpha.shape, dtype=bool)
+    wet[100:180, 2] = False
+    chord = np.linspace(2, 3.2, 7)
+    full = leishman_beddoes(alpha, speed, 0.04, chord, SEC, 6.54, wet, pitch_rate_rad_s=q)
+    st, stats = LBState.new(7), ForceStats(7)
+    for a, b in ((0, 333), (333, 600)):
+        leishman_beddoes_stats(
+            alpha[a:b], speed[a:b], 0.04, chord, SEC, 6.54, wet[a:b], pitch_rate_rad_s=q[a:b],
+            state=st, stats=stats,
+        )  # fmt: skip
+    fc = speed**2 * chord * full.cc
+    fn = speed**2 * chord * full.cn
+    np.testing.assert_allclose(stats.mean_u2c_cc, fc.mean(axis=0), rtol=1e-10)
+    np.testing.assert_allclose(stats.mean_u2c_cn, fn.mean(axis=0), rtol=1e-10)
+    np.testing.assert_allclose(stats.std_u2c_cc, fc.std(axis=0), rtol=1e-7)
+    assert stats.wet_fraction[2] == pytest.approx(1 - 80 / 600)
+
+
+def test_finite_span_matches_quasi_static_in_slow_limit():
+    """With the Helmbold correction on (A = 6.54), the slow L-B output equals the quasi-static
+    model (same table, same correction) within 2 %: both correct the section output alike."""
+    c, u, k = 2.65, 6.0, 0.001
+    means = np.deg2rad(np.array([5.0, 12.0, 25.0, 35.0, 70.0, 150.0]))
+    omega = 2 * k * u / c
+    t = np.arange(2000) * (2 * np.pi / omega) / 2000
+    alpha = means + np.deg2rad(1.0) * np.sin(omega * t)[:, None]
+    lb = leishman_beddoes(alpha, u, t[1], c, SEC, 6.54)
+    qs = quasi_static(alpha, u, SEC, 6.54)
+    np.testing.assert_allclose(lb.cn, qs.cn, rtol=0.02, atol=0.002)
+    np.testing.assert_allclose(lb.cc, qs.cc, rtol=0.02, atol=0.002)
+
+
+def test_reverse_flow_and_wrap_are_continuous():
+    """A section whose inflow turns through 180 deg (alpha wraps from +pi to -pi) gives finite,
+    continuous static-table forces there (reverse flow is static, sec. 9 of LB_MODEL.md)."""
+    a = np.linspace(np.deg2rad(150), np.deg2rad(210), 600)
+    out = leishman_beddoes(a, 4.0, 0.02, 2.65, SEC, np.inf)
+    qs = quasi_static(a, 4.0, SEC, np.inf)
+    np.testing.assert_allclose(out.cn[:, 0], qs.cn, atol=1e-5)  # 0.1-deg lookup grid
+    assert np.all(np.abs(np.diff(out.cc[:, 0])) < 0.02)
+
+
+def test_bad_input():
+    """Bad inputs are one-line user errors naming the variable; cambered tables are refused."""
+    with pytest.raises(UserInputError, match="speed_m_s"):
+        leishman_beddoes(np.zeros(5), -1.0, 0.01, 2.0, SEC)
+    with pytest.raises(UserInputError, match="dt_s"):
+        leishman_beddoes(np.zeros(5), 1.0, 0.0, 2.0, SEC)
+    with pytest.raises(UserInputError, match="chord_m"):
+        leishman_beddoes(np.zeros((5, 3)), 1.0, 0.01, [2.0, 2.0], SEC)
+    with pytest.raises(UserInputError, match="unknown L-B constant"):
+        leishman_beddoes(np.zeros(5), 1.0, 0.01, 2.0, SEC, constants={"Tq": 1.0})
+    camber = SectionTable("c", [-10.0, 0.0, 10.0], [-0.9, 0.2, 1.3], [0.01, 0.01, 0.02], False)
+    with pytest.raises(NotImplementedPhysicsError):
+        leishman_beddoes(np.zeros(5), 1.0, 0.01, 2.0, camber)
+
+
+# ---- dynamic stall against measurement ----------------------------------------------------------
+
+
+def glasgow_static_csv(shared, tmp_path):
+    """The measured static sweep of the same run series (upstroke, 0 -> 24.7 deg) as a user
+    section CSV (alpha_deg, cl, cd with cd the pressure drag), plus the 0-deg row of a
+    symmetric section."""
+    st = pd.read_csv(
+        shared / DYN / "NACA0015_GU05000051_static_quasi_steady_sweep_0_to_25_deg.csv",
+        comment="#",
+    )
+    up = st.iloc[: int(np.argmax(st.alpha_deg.to_numpy())) + 1]
+    up = up[np.r_[True, np.diff(up.alpha_deg.to_numpy()) > 0]]
+    up = up[up.alpha_deg > 0]
+    df = pd.DataFrame(
+        {
+            "alpha_deg": np.r_[0.0, up.alpha_deg],
+            "cl": np.r_[0.0, up.cl],
+            "cd": np.r_[up.cd_p.iloc[0], up.cd_p],
+        }
+    )
+    path = tmp_path / "glasgow_naca0015_static.csv"
+    df.to_csv(path, index=False)
+    return path
+
+
+def run_glasgow(shared, csv_path, file_name, constants=None):
+    """Drive the model with the measured alpha(t) of a Glasgow run (3-harmonic fit of the
+    cycle-averaged record), pitch about c/4, 2-D; return the measurement and the model at the
+    measured phases (last of 6 cycles)."""
+    path = shared / DYN / file_name
+    head = path.read_text()
+    k = float(re.search(r"k=omega\*c/\(2U\)=([0-9.]+)", head).group(1))
+    u = float(re.search(r"U_mps=([0-9.]+)", head).group(1))
+    c = float(re.search(r"chord_m=([0-9.]+)", head).group(1))
+    m = pd.read_csv(path, comment="#")
+    ph = m.phase.to_numpy()
+
+    def basis(p):
+        return np.column_stack(
+            [np.ones_like(p)] + [f(j * p) for j in (1, 2, 3) for f in (np.cos, np.sin)]
+        )  # noqa: E501
+
+    coef, *_ = np.linalg.lstsq(basis(ph), np.deg2rad(m.alpha_deg.to_numpy()), rcond=None)
+    omega = 2 * k * u / c
+    n_per, n_cyc = 2048, 6
+    dt = 2 * np.pi / omega / n_per
+    p = omega * np.arange(n_cyc * n_per) * dt
+    alpha = basis(p) @ coef
+    q = np.gradient(alpha, dt)
+    sec = load_section(csv_path)  # the same path as `--airfoil CSV`
+    out = leishman_beddoes(alpha, u, dt, c, sec, np.inf, pitch_rate_rad_s=q, constants=constants)
+    last = slice((n_cyc - 1) * n_per, n_cyc * n_per)
+    pl = np.mod(p[last], 2 * np.pi)
+    order = np.argsort(pl)
+    at = np.mod(ph, 2 * np.pi)
+    cn = np.interp(at, pl[order], out.cn[last, 0][order], period=2 * np.pi)
+    cc_mean = out.cc[last, 0].mean()
+    upstroke = np.gradient(m.alpha_deg.to_numpy()) > 0
+    return m, cn, cc_mean, upstroke, out.cn[last, 0].max(), sec
+
+
+def test_glasgow_attached_loop(shared, tmp_path):
+    """Glasgow NACA 0015, 4.25 +- 7.61 deg, k = 0.103 (measured, Green & Giuni 2013): CN max
+    within 10 %, RMS CN error <= 0.10 on each stroke, cycle-mean CC within 0.015."""
+    csv = glasgow_static_csv(shared, tmp_path)
+    m, cn, cc_mean, up, cn_max, _ = run_glasgow(shared, csv, "NACA0015_GU05012941_attached.csv")
+    assert cn_max == pytest.approx(m.cn.max(), rel=0.10)
+    err = cn - m.cn.to_numpy()
+    assert np.sqrt(np.mean(err[up] ** 2)) <= 0.10
+    assert np.sqrt(np.mean(err[~up] ** 2)) <= 0.10
+    assert abs(cc_mean - m.cc.mean()) <= 0.015
+
+
+def test_glasgow_deep_stall_loop(shared, tmp_path):
+    """Glasgow NACA 0015, 14.95 +- 7.41 deg, k = 0.102 (measured): the model overshoots the
+    static CN max by >= 20 % (dynamic stall), CN max within 35 % of the measured 2.19 (the
+    documented under-prediction of the standard constants), RMS CN error <= 0.40 on each
+    stroke, and the cycle-mean CC (thrust) within 0.05 of the measured one."""
+    csv = glasgow_static_csv(shared, tmp_path)
+    m, cn, cc_mean, up, cn_max, sec = run_glasgow(shared, csv, "NACA0015_GU05013041_deep_stall.csv")
+    static_max = sec.normal_chordwise(np.deg2rad(sec.alpha_deg))[0].max()
+    assert cn_max >= 1.2 * static_max
+    assert cn_max == pytest.approx(m.cn.max(), rel=0.35)
+    err = cn - m.cn.to_numpy()
+    assert np.sqrt(np.mean(err[up] ** 2)) <= 0.40
+    assert np.sqrt(np.mean(err[~up] ** 2)) <= 0.40
+    assert abs(cc_mean - m.cc.mean()) <= 0.05

@@ -1,4 +1,4 @@
-"""STF strip theory: Wigley hulls vs Journee (1992), limits, symmetry, foils (route study Fig. 7)."""
+"""STF strip theory: Wigley vs Journee (1992), limits, symmetry, foils (route study Fig. 7)."""
 
 from __future__ import annotations
 

@@ -104,7 +104,7 @@ def test_hollenbach_total_is_sum_of_coefficients():
     """R_T = (C_F + C_R + C_A) rho/2 V^2 S, C_F on Re = V Lpp / nu."""
     v = np.array([5.0, 7.0])
     rho, nu = 1025.0, 1.19e-6
-    comp = hollenbach_components(v, **CASE, correlation_allowance=True, rho=rho, nu=nu)
+    comp = hollenbach_components(v, **CASE, correlation_allowance=True, nu=nu)
     r = hollenbach(v, **CASE, correlation_allowance=True, rho=rho, nu=nu)
     c_a = (0.35 - 0.002 * 99.90) * 1e-3
     c_f = 0.075 / (np.log10(v * 99.90 / nu) - 2.0) ** 2

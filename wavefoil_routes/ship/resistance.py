@@ -24,7 +24,7 @@ See docs/calm_water.md for the coefficient provenance and the choice of variant 
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Literal, NamedTuple
 
@@ -253,7 +253,6 @@ def hollenbach_components(
     screws: Screws = "single",
     correlation_allowance: bool = False,
     clip_ratios: bool = False,
-    rho: float = RHO_WATER,
     nu: float = NU_WATER,
     g: float = G,
 ) -> HollenbachComponents:
@@ -434,7 +433,6 @@ def hollenbach(
         screws=screws,
         correlation_allowance=correlation_allowance,
         clip_ratios=clip_ratios,
-        rho=rho,
         nu=nu,
         g=g,
     )
@@ -470,6 +468,7 @@ class TabulatedResistance:
     speed_m_s: np.ndarray
     resistance_n: np.ndarray
     source: str = "<table>"
+    _interp: object = field(init=False, repr=False, compare=False, default=None)
 
     def __post_init__(self) -> None:
         v = np.asarray(self.speed_m_s, dtype=float)
@@ -484,6 +483,9 @@ class TabulatedResistance:
             raise UserInputError(f"{self.source}: resistance must be positive at every speed")
         object.__setattr__(self, "speed_m_s", v)
         object.__setattr__(self, "resistance_n", r)
+        from scipy.interpolate import PchipInterpolator
+
+        object.__setattr__(self, "_interp", PchipInterpolator(v, r / v**2, extrapolate=False))
 
     @property
     def v_max_m_s(self) -> float:
@@ -528,8 +530,6 @@ class TabulatedResistance:
 
     def __call__(self, speed_m_s: ArrayLike) -> np.ndarray:
         """Resistance at the given speeds, same shape. [N]"""
-        from scipy.interpolate import PchipInterpolator
-
         v = np.asarray(speed_m_s, dtype=float)
         if np.any(v < 0):
             raise UserInputError(f"{self.source}: speeds must be >= 0 m/s")
@@ -538,9 +538,7 @@ class TabulatedResistance:
                 f"{self.source}: speed {np.max(v) / KNOT:.3f} kn is above the table's last speed "
                 f"{self.v_max_m_s / KNOT:.3f} kn; extend the table"
             )
-        coef = self.resistance_n / self.speed_m_s**2
-        interp = PchipInterpolator(self.speed_m_s, coef, extrapolate=False)
-        c = interp(np.clip(v, self.speed_m_s[0], self.v_max_m_s))
+        c = self._interp(np.clip(v, self.speed_m_s[0], self.v_max_m_s))
         return np.asarray(c * v * v, dtype=float)
 
 

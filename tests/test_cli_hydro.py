@@ -54,7 +54,9 @@ def test_rao_csv_netcdf_plot(capsys, cargo, tmp_path):
     assert ds["heave_amp_foils"].attrs["units"] == "m/m"
     assert ds["added_resistance_qtf_bare"].attrs["units"] == "kN/m^2"
     row = df[(~df.foils) & (df.speed_kn == 12) & (df.heading_deg == 180)].iloc[3]
-    val = ds["pitch_amp_bare"].sel(speed=12.0, heading=180.0, frequency=row.omega_rad_s)
+    val = ds["pitch_amp_bare"].sel(
+        speed=12.0, heading=180.0, frequency=row.omega_rad_s, method="nearest"
+    )
     assert float(val) == pytest.approx(row.pitch_amp_deg_per_m, rel=1e-5)
     ds.close()
     assert png.stat().st_size > 10_000

@@ -51,3 +51,6 @@ foils:
   root_depth_m: 4.5
   count: 2
   n_sections: 4
+  # Finite-span correction: the hull side is taken as a reflection plane at the root, so
+  # A = 2 b^2 / S = 6.54 (3.27 with a free root); see docs/foil_model.md for the choice.
+  effective_aspect_ratio: 6.54

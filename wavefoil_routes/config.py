@@ -214,8 +214,26 @@ class FoilConfig(StrictModel):
         None, gt=0.5, lt=30, description="Aspect ratio for the finite-span correction [-]"
     )
     reynolds_number: float | None = Field(
-        None, gt=1e4, lt=1e9, description="Re of the static table; default from chord and speed"
+        None,
+        gt=1e4,
+        lt=1e9,
+        description="Re of the static table; default 1e7, the route study's table "
+        "(docs/foil_model.md)",
     )
+    lb_constants: dict[str, float] | None = Field(
+        None,
+        description="Overrides of Leishman-Beddoes constants by name (A1, A2, b1, b2, Tp, Tf, "
+        "Tv, Tvl, St, cn1, cutout_deg, ...; docs/foil_model.md)",
+    )
+
+    @field_validator("lb_constants")
+    @classmethod
+    def _lb_names(cls, v: dict[str, float] | None) -> dict[str, float] | None:
+        if v:
+            from .foil.leishman_beddoes import LBConstants
+
+            LBConstants.from_overrides(v)  # unknown names or bad values raise here
+        return v
 
     @model_validator(mode="after")
     def _taper(self) -> FoilConfig:

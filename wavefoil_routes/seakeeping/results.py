@@ -208,6 +208,7 @@ def write_netcdf(ds: xr.Dataset, path: Path | str) -> Path:
     os.close(fd)
     try:
         ds.to_netcdf(tmp)
+        os.chmod(tmp, 0o644)
         os.replace(tmp, path)
     finally:
         if os.path.exists(tmp):
@@ -260,6 +261,7 @@ def plot_fig7(ship: ShipConfig, path: Path | str, omega_rad_s: np.ndarray | None
     os.close(fd)
     try:
         fig.savefig(tmp, dpi=120)
+        os.chmod(tmp, 0o644)
         os.replace(tmp, path)
     finally:
         plt.close(fig)

@@ -46,6 +46,11 @@ def route_coverage(
         preload(hindcast, lat, lon)
     except HindcastError:
         pass
+    try:  # the common case: every point works, in one vectorised call
+        sample_along(hindcast, lat[None, :], lon[None, :], times[:, None])
+        return 1.0, ""
+    except HindcastError:
+        pass
     ok, first = 0, ""
     for la, lo in zip(lat, lon, strict=True):
         try:

@@ -202,10 +202,14 @@ class _Part:
         sel["time"] = slice(t0, t1)
         try:
             sub = da.isel(sel)
-            if "expver" in sub.dims:  # ERA5 + ERA5T: first valid experiment version
-                sub = sub.bfill("expver").isel(expver=0)
             dims = ["time"] + ([g.lat_dim, g.lon_dim] if g.lat_dim is not None else [])
-            arr = np.asarray(sub.transpose(*dims).values, dtype=np.float32)
+            if "expver" in sub.dims:  # ERA5 + ERA5T: the first valid experiment version
+                stack = np.asarray(sub.transpose("expver", *dims).values, dtype=np.float32)
+                arr = stack[0]
+                for layer in stack[1:]:
+                    arr = np.where(np.isnan(arr), layer, arr)
+            else:
+                arr = np.asarray(sub.transpose(*dims).values, dtype=np.float32)
         except (OSError, RuntimeError, ValueError) as exc:
             raise HindcastError(f"{self.path}: cannot read variable {raw} ({exc})") from None
         arr = arr[np.asarray(t_idx) - t0]

@@ -162,7 +162,7 @@ def target_monthly_mean(route: str, lat: np.ndarray, lon: np.ndarray) -> np.ndar
 
 def _seasonal_weights(times: pd.DatetimeIndex) -> np.ndarray:
     """Periodic piecewise-linear basis (hat functions at mid-months), (nt, 12)."""
-    doy = (times.dayofyear.values - 1 + times.hour.values / 24.0) / 365.25 * 12.0  # in months
+    doy = (times.day_of_year.values - 1 + times.hour.values / 24.0) / 365.25 * 12.0  # in months
     x = np.mod(doy - 0.5, 12.0)
     j0 = np.floor(x).astype(int) % 12
     w1 = x - np.floor(x)
@@ -353,10 +353,12 @@ def synthesize(cfg: SynthConfig = SynthConfig()) -> xr.Dataset:
     hs = _soft_cap(hs, cfg.hs_knee_m, cfg.hs_cap_m)
 
     # remove 15-year sampling noise: each calendar month of each node to its target mean
-    month = times.month.values
+    # (only calendar months with at least 5 years of data: a short window keeps its anomalies)
+    month, year = times.month.values, times.year.values
     for m in range(1, 13):
         rows = month == m
-        hs[rows] *= targets[m - 1] / hs[rows].mean(axis=0)
+        if np.unique(year[rows]).size >= 5:
+            hs[rows] *= targets[m - 1] / hs[rows].mean(axis=0)
 
     # peak period: mean for given Hs, log-normal scatter, steepness limit
     x, y = TP_GIVEN_HS

@@ -146,3 +146,30 @@ def test_emerged_fraction_of_a_regular_wave(depth, amp):
     expected = np.arccos(depth / amp) / np.pi if amp > depth else 0.0
     assert dry[0] / t.size == pytest.approx(expected, abs=2e-3)
     assert acc[0, 0] == pytest.approx(wet[:, 0].sum())
+
+
+def test_fused_quasi_static_sums_equal_the_model():
+    """Model 1 evaluated inside the kinematics kernel (tabulated every 0.01 deg) gives the same
+    time sums of U^2 c cc and U^2 c cn as quasi_static_stats on the same series (within 1e-5)."""
+    from wavefoil_routes.foil.kinematics import quasi_static_table
+    from wavefoil_routes.foil.quasi_static import quasi_static_stats
+
+    g = _geom(z=-2.0)
+    rng = np.random.default_rng(5)
+    w = rng.uniform(0.4, 1.4, 30)
+    t = np.arange(0, 400, 0.1)
+    we, coef = unit_coefficients(
+        w, rng.uniform(0, 0.6, 30), rng.uniform(0, 6, 30), np.full(30, 2.5), 3.0,
+        np.zeros(30), np.zeros(30), g,
+    )  # fmt: skip
+    q = UnitSeriesGenerator(we, coef, 0.1, t.size).chunk_at(0, t.size)
+    cn_t, cc_t = quasi_static_table("naca0015", g.aspect_ratio)
+    sums = np.zeros((2 * g.size, 2))
+    alpha, uin, _, wet = inflow(
+        q, np.array([2.0, 6.0]), 3.0, g, 0.0, None, None, (cn_t, cc_t, sums)
+    )
+    assert np.abs(alpha).max() > np.radians(40) and not wet.all()  # stall and emergence covered
+    ref = quasi_static_stats(alpha, uin, 0.1, np.tile(g.chord_m, 2), aspect_ratio=g.aspect_ratio,
+                             submerged=wet)  # fmt: skip
+    np.testing.assert_allclose(sums[:, 0] / t.size, ref.mean_u2c_cc, rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(sums[:, 1] / t.size, ref.mean_u2c_cn, rtol=1e-5, atol=1e-6)

@@ -427,12 +427,12 @@ class TablesConfig(StrictModel):
         150.0, ge=10, le=5000, description="Record length per sea state in peak periods [-]"
     )
     record_min_s: float = Field(600.0, ge=0, le=36000, description="Shortest record [s]")
-    max_step_s: float = Field(0.1, gt=0, le=1.0, description="Largest time step [s]")
+    max_step_s: float = Field(0.3, gt=0, le=1.0, description="Largest time step [s]")
     max_semichords_per_step: float = Field(
-        0.4, gt=0, le=2.0, description="Largest step in semichord time 2 U dt / c [-]"
+        2.0, gt=0, le=4.0, description="Largest step in semichord time 2 U dt / c [-]"
     )
     steps_per_encounter_period: int = Field(
-        16, ge=6, le=200, description="Steps per period of the highest encounter frequency"
+        12, ge=6, le=200, description="Steps per period of the highest encounter frequency"
     )
     spreading_s: float | None = Field(
         None, gt=0, le=50, description="cos-2s spreading exponent; None = long-crested"

@@ -1,7 +1,94 @@
-"""`wavefoil-routes tables ...` commands."""
+"""`wavefoil-routes tables ...`: build a ship's performance tables and show values from them."""
 
 from __future__ import annotations
 
+from enum import Enum
+from pathlib import Path
+
 import typer
 
-app = typer.Typer(no_args_is_help=True, help="tables commands.")
+from ..config import load_ship
+from ..errors import UserInputError
+from ._common import MultiValueCommand, TableFormat, emit
+
+app = typer.Typer(
+    no_args_is_help=True,
+    help="Performance tables: foil thrust, added resistance and kinematics per sea state.",
+)
+
+
+class ThrustModelOption(str, Enum):
+    """Foil thrust model of ``tables show``."""
+
+    quasi_static = "quasi-static"
+    leishman_beddoes = "leishman-beddoes"
+
+
+@app.command("build")
+def build(
+    ship_file: Path = typer.Argument(..., metavar="SHIP.yaml", help="Ship config."),
+    out: Path = typer.Option(Path("tables"), "--out", help="Folder for the table file."),
+    jobs: int = typer.Option(2, "--jobs", min=1, help="Worker processes."),
+    force: bool = typer.Option(False, "--force", help="Rebuild even if up to date."),
+    quiet: bool = typer.Option(False, "--quiet", help="No progress bar."),
+) -> None:
+    """Build the tables of SHIP.yaml into --out (skipped when the ship config is unchanged)."""
+    from ..tables.build import ensure_tables
+
+    ship = load_ship(ship_file)
+    path, built = ensure_tables(ship, out, jobs=jobs, progress=not quiet, force=force)
+    typer.echo(f"{'built' if built else 'up to date'}: {path}")
+
+
+def _values(values, option: str, default):
+    vals = list(values) if values else list(default)
+    for v in vals:
+        if v != v:  # NaN
+            raise UserInputError(f"{option}: NaN is not a value")
+    return vals
+
+
+@app.command("show", cls=MultiValueCommand)
+def show(
+    ship_file: Path = typer.Argument(..., metavar="SHIP.yaml", help="Ship config."),
+    hs_m: list[float] = typer.Option(None, "--hs-m", help="Significant wave heights [m]"),
+    tp_s: list[float] = typer.Option(None, "--tp-s", help="Peak periods [s]"),
+    heading_deg: list[float] = typer.Option(
+        None, "--heading-deg", help="Relative wave headings, 0 following, 180 head seas [deg]"
+    ),
+    speed_kn: list[float] = typer.Option(None, "--speed-kn", help="Ship speeds [kn]"),
+    thrust_model: ThrustModelOption = typer.Option(
+        None, "--thrust-model", help="Only this thrust model (default: both)"
+    ),
+    tables_dir: Path = typer.Option(
+        None, "--tables", help="Folder of table files (default: the package's shipped tables)"
+    ),
+    fmt: TableFormat = typer.Option(TableFormat.table, "--format", help="Output format."),
+    plot: Path = typer.Option(
+        None, "--plot", help="Draw thrust and brake power against speed (Figs. 14-16) to FILE.png"
+    ),
+) -> None:
+    """Values from the tables: one row per (hs, tp, heading, speed, thrust model).
+
+    Columns hs_m, tp_s, heading_deg, speed_kn, thrust_model, foil_thrust_kn, added_resistance_kn,
+    added_resistance_foils_kn, brake_power_kw, brake_power_foils_kw, emerged_time_frac. Brake
+    power is Eq. 1 of the route study with wind = 0 (floored at 0). Defaults: the conditions of
+    the route study's Figs. 14-16 (Hs 2.5 3.5 4.5 m, Tp 9.1 s, head seas, 0-18 kn).
+    """
+    from ..tables.lookup import THRUST_MODELS, PerformanceTables
+    from ..tables.plots import performance_frame, plot_thrust_and_power
+
+    ship = load_ship(ship_file)
+    tables = PerformanceTables.open(ship, tables_dir)
+    hs = _values(hs_m, "--hs-m", (2.5, 3.5, 4.5))
+    tp = _values(tp_s, "--tp-s", (9.1,))
+    hd = _values(heading_deg, "--heading-deg", (180.0,))
+    vk = _values(speed_kn, "--speed-kn", tables.ds["speed_kn"].values)
+    models = [thrust_model.value] if thrust_model is not None else list(THRUST_MODELS)
+    df = performance_frame(ship, tables, hs, tp, hd, vk, models)
+    emit(df, fmt)
+    if plot is not None:
+        if plot.suffix.lower() not in (".png", ".pdf", ".svg"):
+            raise UserInputError(f"--plot {plot}: give a .png, .pdf or .svg file name")
+        plot_thrust_and_power(ship, tables, plot, hs_m=hs, tp_s=tp[0], heading_deg=hd[0])
+        typer.echo(f"plot: {plot}", err=True)

@@ -61,6 +61,7 @@ __all__ = [
     "unit_coefficients",
     "UnitSeriesGenerator",
     "inflow",
+    "quasi_static_table",
     "N_SECTION_Q",
 ]
 
@@ -199,9 +200,10 @@ class KinematicSeries:
 class UnitSeriesGenerator:
     """Evaluates ``Re{coef exp(i omega_e t)}`` chunk by chunk on ``t = n dt``, ``n = 0, 1, ...``.
 
-    The phase factors of a chunk are the chunk-start factors times a fixed table of in-chunk
-    factors (both exact complex exponentials, recomputed from ``n0 dt`` at every chunk, so no
-    error accumulates), and the sum over components is one real matrix product per chunk.
+    With ``exp(i omega_e (t0 + tau)) = exp(i omega_e t0) exp(i omega_e tau)``, a chunk starting at
+    ``t0`` is ``C @ (c0 cr - s0 ci) - S @ (s0 cr + c0 ci)`` where ``C, S = cos, sin(omega_e tau)``
+    are fixed in-chunk tables and ``c0, s0`` the chunk-start factors (exact, recomputed from
+    ``n0 dt`` at every chunk, so no error accumulates): two real matrix products per chunk.
     """
 
     def __init__(self, omega_e: NDArray, coef: NDArray, dt_s: float, chunk: int):
@@ -210,21 +212,66 @@ class UnitSeriesGenerator:
         self.ci = np.ascontiguousarray(coef.imag)
         self.dt = float(dt_s)
         self.chunk = int(chunk)
-        ph = np.outer(np.arange(self.chunk) * self.dt, self.omega_e)
-        self._inner = np.exp(1j * ph)
+        self._cos = np.empty((self.chunk, self.omega_e.size))
+        self._sin = np.empty_like(self._cos)
+        _phase_tables(self.omega_e * self.dt, self._cos, self._sin)
 
     def chunk_at(self, n0: int, n: int) -> NDArray:
         """Series for steps ``n0 .. n0 + n - 1`` (``n <= chunk``), shape ``(n, n_q)``."""
-        start = np.exp(1j * self.omega_e * (n0 * self.dt))
-        e = self._inner[:n] * start[None, :]
-        return e.real @ self.cr - e.imag @ self.ci
+        p0 = self.omega_e * (n0 * self.dt)
+        c0, s0 = np.cos(p0)[:, None], np.sin(p0)[:, None]
+        a = c0 * self.cr - s0 * self.ci
+        b = s0 * self.cr + c0 * self.ci
+        out = np.empty((n, a.shape[1]))
+        _two_matmul(self._cos, self._sin, a, b, out)
+        return out
+
+
+@numba.njit(cache=True)
+def _phase_tables(wdt, c, s):
+    """``c[n, k], s[n, k] = cos, sin(n wdt[k])``: exact every 64 rows, rotated in between."""
+    n_rows, nk = c.shape
+    for k in range(nk):
+        c1 = np.cos(wdt[k])
+        s1 = np.sin(wdt[k])
+        for m in range(0, n_rows, 64):
+            cc = np.cos(m * wdt[k])
+            ss = np.sin(m * wdt[k])
+            for j in range(m, min(m + 64, n_rows)):
+                c[j, k] = cc
+                s[j, k] = ss
+                cc, ss = cc * c1 - ss * s1, ss * c1 + cc * s1
+
+
+@numba.njit(cache=True)
+def _two_matmul(c, s, a, b, out):
+    """``out = c[:n] @ a - s[:n] @ b`` in a fixed summation order.
+
+    A compiled loop rather than BLAS, whose threaded kernels may round differently with the
+    number of threads; the tables must not depend on how many processes built them.
+    """
+    n, nq = out.shape
+    nk = a.shape[0]
+    for i in range(n):
+        for q in range(nq):
+            out[i, q] = 0.0
+        for k in range(nk):
+            ck = c[i, k]
+            sk = s[i, k]
+            for q in range(nq):
+                out[i, q] += ck * a[k, q] - sk * b[k, q]
 
 
 @numba.njit(cache=True, fastmath=False)
-def _inflow_kernel(q, hs, speed, theta_f, ny, nz, zs, emerg, alpha, uin, wet, qrate, acc, dry):
+def _inflow_kernel(
+    q, hs, speed, theta_f, ny, nz, zs, chord, emerg, alpha, uin, wet, qrate, acc, dry,
+    qs_cn, qs_cc, qs_acc,
+):  # fmt: skip
     n_steps = q.shape[0]
     ns = zs.size
     nh = hs.size
+    nqs = qs_cn.size
+    qs_h = 2.0 * np.pi / (nqs - 1) if nqs > 1 else 1.0
     for n in range(n_steps):
         for ih in range(nh):
             h = hs[ih]
@@ -242,8 +289,9 @@ def _inflow_kernel(q, hs, speed, theta_f, ny, nz, zs, emerg, alpha, uin, wet, qr
                 vc = -(vx * cp + vz * sp)
                 vn = -vx * sp * nz[s] + vy * ny[s] + vz * cp * nz[s]
                 a = np.arctan2(vn, vc)
+                u2 = vc * vc + vn * vn
                 alpha[n, b] = a
-                uin[n, b] = np.sqrt(vc * vc + vn * vn)
+                uin[n, b] = np.sqrt(u2)
                 qrate[n, b] = rate
                 w = (h * q[n, 4 * s + 3] - zs[s]) > emerg
                 wet[n, b] = w
@@ -253,10 +301,42 @@ def _inflow_kernel(q, hs, speed, theta_f, ny, nz, zs, emerg, alpha, uin, wet, qr
                     acc[b, 2] += a * a
                     if abs(a) > acc[b, 3]:
                         acc[b, 3] = abs(a)
+                    if nqs > 1:
+                        x = (a + np.pi) / qs_h
+                        i = min(max(int(x), 0), nqs - 2)
+                        f = x - i
+                        k = u2 * chord[s]
+                        qs_acc[b, 0] += k * (qs_cc[i] + f * (qs_cc[i + 1] - qs_cc[i]))
+                        qs_acc[b, 1] += k * (qs_cn[i] + f * (qs_cn[i + 1] - qs_cn[i]))
                 else:
                     any_dry = True
             if any_dry:
                 dry[ih] += 1.0
+
+
+#: Angle step of the tabulated quasi-static coefficients (-180..180 deg). [deg]
+QS_TABLE_STEP_DEG = 0.01
+
+
+def quasi_static_table(section, aspect_ratio: float, reynolds_number: float | None = None):
+    """Finite-span quasi-static ``cn, cc`` of model 1 tabulated over -pi..pi.
+
+    The model is memoryless, so its coefficients are a fixed function of the angle of attack;
+    tabulating :func:`wavefoil_routes.foil.quasi_static.quasi_static` every 0.01 deg and
+    interpolating linearly reproduces it to the table's own resolution (its static data are
+    piecewise linear on a 0.1 deg or coarser grid) at a fraction of the cost.
+
+    Returns
+    -------
+    cn, cc : numpy.ndarray
+        Coefficients at ``alpha = -pi + i * 2 pi / (n - 1)``. [-]
+    """
+    from .quasi_static import quasi_static
+
+    n = int(round(360.0 / QS_TABLE_STEP_DEG)) + 1
+    a = np.linspace(-np.pi, np.pi, n)
+    c = quasi_static(a, section=section, aspect_ratio=aspect_ratio, reynolds_number=reynolds_number)
+    return np.ascontiguousarray(c.cn, float), np.ascontiguousarray(c.cc, float)
 
 
 def inflow(
@@ -267,6 +347,7 @@ def inflow(
     emergence_depth_m: float = 0.0,
     acc: NDArray | None = None,
     dry: NDArray | None = None,
+    qs: tuple[NDArray, NDArray, NDArray] | None = None,
 ) -> tuple[NDArray, NDArray, NDArray, NDArray]:
     """Angle of attack, inflow speed, pitch rate and submergence of every (Hs, section) pair.
 
@@ -287,6 +368,10 @@ def inflow(
         max |alpha| (updated in place).
     dry
         Optional ``(n_hs,)`` count of steps with any section out of water (updated in place).
+    qs
+        Optional ``(cn_table, cc_table, sums)`` from :func:`quasi_static_table` and a
+        ``(n_hs * n_sections, 2)`` array to which the wet-step sums of ``U^2 c cc`` and
+        ``U^2 c cn`` of model 1 are added (dry steps count as zero force).
 
     Returns
     -------
@@ -304,8 +389,11 @@ def inflow(
     wet = np.empty((n, nb), dtype=np.bool_)
     acc = np.zeros((nb, 4)) if acc is None else acc
     dry = np.zeros(hs.size) if dry is None else dry
+    if qs is None:
+        qs = (np.zeros(1), np.zeros(1), np.zeros((nb, 2)))
     _inflow_kernel(
         series, hs, float(speed_m_s), geom.pitch_setting_rad, geom.normal_y, geom.normal_z,
-        geom.z_m, float(emergence_depth_m), alpha, uin, wet, qrate, acc, dry,
+        geom.z_m, np.ascontiguousarray(geom.chord_m, float), float(emergence_depth_m), alpha,
+        uin, wet, qrate, acc, dry, qs[0], qs[1], qs[2],
     )  # fmt: skip
     return alpha, uin, qrate, wet

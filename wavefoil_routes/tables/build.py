@@ -105,6 +105,10 @@ class HydroGrid:
                 jb = np.clip(np.searchsorted(head, b, side="right") - 1, 0, head.size - 2)
                 wb = (b - head[jb]) / (head[jb + 1] - head[jb])
                 jb1 = jb + 1
+                # a heading on a node takes the node's RAO exactly (no 1 - 1e-16 weights)
+                on_upper = np.abs(b - head[jb1]) < 1e-12
+                jb = np.where(on_upper, jb1, jb)
+                wb = np.where(on_upper | (np.abs(b - head[jb]) < 1e-12), 0.0, wb)
             out = []
             for r in (h3, h5):
                 lo = r[jb, jw] * (1 - ww) + r[jb, jw + 1] * ww

@@ -141,6 +141,11 @@ class PerformanceTables:
         }
 
     @property
+    def thrust_models(self) -> list[str]:
+        """Thrust models the table holds."""
+        return list(self._thrust)
+
+    @property
     def attrs(self) -> dict:
         """Provenance attributes (ship config hash, package version, seed, settings)."""
         return dict(self.ds.attrs)

@@ -24,6 +24,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 from numpy.typing import NDArray
@@ -83,16 +84,11 @@ def time_base(
     return float(dt), int(math.ceil(record / dt))
 
 
-def _force_stats(model: str):
-    if model == "leishman-beddoes":
-        from ..foil.leishman_beddoes import leishman_beddoes_stats
+@lru_cache(maxsize=8)
+def _qs_table(section: str, aspect_ratio: float, reynolds_number: float | None):
+    from ..foil.kinematics import quasi_static_table
 
-        return leishman_beddoes_stats
-    if model == "quasi-static":
-        from ..foil.quasi_static import quasi_static_stats
-
-        return quasi_static_stats
-    raise UserInputError(f"unknown thrust model '{model}' (valid: {', '.join(THRUST_MODELS)})")
+    return quasi_static_table(section, aspect_ratio, reynolds_number)
 
 
 def case_thrust(
@@ -152,19 +148,24 @@ def case_thrust(
     omega_e, coef = unit_coefficients(omega, amp, phase, beta, speed_m_s, h3, h5, g)
 
     dt, n_steps = time_base(tp_s, beta0, speed_m_s, float(g.chord_m.min()), settings)
-    gen = UnitSeriesGenerator(omega_e, coef, dt, CHUNK_STEPS)
+    gen = UnitSeriesGenerator(omega_e, coef, dt, min(CHUNK_STEPS, n_steps))
     ns, nh = g.size, hs.size
     nb = ns * nh
     chord = np.tile(g.chord_m, nh)
     acc = np.zeros((nb, 4))
     dry = np.zeros(nh)
-    runners = {m: _force_stats(m) for m in models}
-    states: dict = {m: None for m in models}
-    stats: dict = {m: None for m in models}
-    if "leishman-beddoes" in models:
-        from ..foil.leishman_beddoes import LBState
+    run_lb, run_qs = "leishman-beddoes" in models, "quasi-static" in models
+    bad = set(models) - set(THRUST_MODELS)
+    if bad:
+        raise UserInputError(f"unknown thrust model(s) {sorted(bad)} (valid: {THRUST_MODELS})")
+    qs = None
+    if run_qs:
+        cn_t, cc_t = _qs_table(foil.section, g.aspect_ratio, foil.reynolds_number)
+        qs = (cn_t, cc_t, np.zeros((nb, 2)))
+    if run_lb:
+        from ..foil.leishman_beddoes import LBState, leishman_beddoes_stats
 
-        states["leishman-beddoes"] = LBState.new(nb)
+        lb_state, lb_stats = LBState.new(nb), None
     ship_sq = np.zeros(2)
     n0 = 0
     while n0 < n_steps:
@@ -172,26 +173,28 @@ def case_thrust(
         series = gen.chunk_at(n0, n)
         ship_sq += np.sum(series[:, -3:-1] ** 2, axis=0)
         alpha, uin, qrate, wet = inflow(
-            series, hs, speed_m_s, g, settings.emergence_depth_m, acc, dry
+            series, hs, speed_m_s, g, settings.emergence_depth_m, acc, dry, qs
         )
-        for m, fn in runners.items():
-            kw = dict(
-                section=foil.section, aspect_ratio=g.aspect_ratio, submerged=wet,
-                stats=stats[m], reynolds_number=foil.reynolds_number,
+        if run_lb:
+            lb_stats = leishman_beddoes_stats(
+                alpha, uin, dt, chord, section=foil.section, aspect_ratio=g.aspect_ratio,
+                submerged=wet, pitch_rate_rad_s=qrate, constants=foil.constants,
+                state=lb_state, stats=lb_stats, reynolds_number=foil.reynolds_number,
             )  # fmt: skip
-            if m == "leishman-beddoes":
-                kw.update(pitch_rate_rad_s=qrate, state=states[m], constants=foil.constants)
-            stats[m] = fn(alpha, uin, dt, chord, **kw)
         n0 += n
 
+    means = {}
+    if run_lb:
+        means["leishman-beddoes"] = (lb_stats.mean_u2c_cc, lb_stats.mean_u2c_cn)
+    if run_qs:
+        means["quasi-static"] = (qs[2][:, 0] / n_steps, qs[2][:, 1] / n_steps)
     th = g.pitch_setting_rad
     w = np.tile(g.weight * g.width_m, nh).reshape(nh, ns)
     nz = g.normal_z[None, :]
     out: dict = {"foil_thrust_n": {}}
     for m in models:
-        st = stats[m]
-        fc = st.mean_u2c_cc.reshape(nh, ns)
-        fn_ = st.mean_u2c_cn.reshape(nh, ns)
+        fc = means[m][0].reshape(nh, ns)
+        fn_ = means[m][1].reshape(nh, ns)
         fx = fc * np.cos(th) - fn_ * nz * np.sin(th)
         out["foil_thrust_n"][m] = 0.5 * RHO_WATER * np.sum(w * fx, axis=1)
     out["emerged_time_frac"] = dry / n_steps

@@ -319,7 +319,9 @@ class HindcastConfig(StrictModel):
     """Where a study finds its metocean fields."""
 
     files: list[str] = Field(min_length=1, description="Paths or globs of netCDF files")
-    source: Literal["auto", "era5", "era5-cds", "era-interim", "cmems", "synthetic"] = "auto"
+    source: Literal[
+        "auto", "era5", "era5-cds", "era-interim", "cmems", "resourcecode", "synthetic"
+    ] = "auto"
     land_search_radius_km: float = Field(
         50.0, ge=0, le=500, description="Nearest valid sea point within this radius [km]"
     )

@@ -16,14 +16,17 @@ Our model (with or without foils) is the sum of two parts:
   integrated along the generated waterline on the side the waves hit,
 
       F_n = rho g zeta_a**2 / 2 [sin**2(theta - b_F)
-            + (2 omega U / g)(1 - cos theta cos(theta - b_F))],
+            + (2 omega U / g)(cos b_F - cos theta cos(theta - b_F))],
       R_r = alpha_d(k T) int_{non-shadow} F_n sin theta dl,
 
   (``b_F = pi - beta``, ``theta`` the waterline angle, mirrored for the starboard side), with the
   draught factor of Fujii & Takahashi (1975), ``alpha_d = pi**2 I1**2 / (pi**2 I1**2 + K1**2)`` at
   ``kT``, which hands the short-wave range to the reflection term and switches it off in long
-  waves, as VERES does (route study section 4.3). The speed correction is Faltinsen's own
-  ``2 omega U / g`` term.
+  waves, as VERES does (route study section 4.3). The speed correction is Faltinsen's
+  ``2 omega U / g`` term, in the oblique-wave form of Liu & Papanikolaou (2020) (``cos b_F`` where
+  Faltinsen has 1): identical in head seas, and in following seas it reduces the stern
+  reflection and changes its sign when the ship outruns the wave energy (``U > g / (2 omega)``),
+  where Faltinsen's head-sea form would instead double it.
 
 Liu & Papanikolaou (2020) is implemented separately (:func:`liu_papanikolaou`) as an independent
 empirical estimate for the bare hull.
@@ -136,7 +139,7 @@ def faltinsen_reflection(
     for mirror in (1.0, -1.0):  # port, then starboard (mirror image: b_F -> -b_F)
         rel = th - mirror * bf
         hit = np.sin(rel) > 0
-        fn = np.sin(rel) ** 2 + speed_term * (1.0 - np.cos(th) * np.cos(rel))
+        fn = np.sin(rel) ** 2 + speed_term * (np.cos(bf) - np.cos(th) * np.cos(rel))
         total += np.sum(np.where(hit, fn * np.sin(th) * dlr, 0.0), axis=0)
     k = w0 * w0 / g
     return 0.5 * rho * g * draught_factor_fujii_takahashi(k * hull.draught_design_m) * total

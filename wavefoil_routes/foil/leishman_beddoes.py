@@ -391,6 +391,48 @@ def _expm(x):
     return np.exp(-x)
 
 
+@numba.njit(cache=True, fastmath=True, inline="always")
+def _sincos(a):
+    """sin and cos of |a| <= pi: Taylor series at a/4 (error < 1e-13), then the double-angle
+    formulas twice (cheaper than two libm calls)."""
+    x = 0.25 * a
+    x2 = x * x
+    s = x * (
+        1.0
+        - x2
+        * (
+            1.0 / 6.0
+            - x2
+            * (
+                1.0 / 120.0
+                - x2
+                * (
+                    1.0 / 5040.0
+                    - x2 * (1.0 / 362880.0 - x2 * (1.0 / 39916800.0 - x2 * (1.0 / 6227020800.0)))
+                )
+            )
+        )
+    )
+    c = 1.0 - x2 * (
+        0.5
+        - x2
+        * (
+            1.0 / 24.0
+            - x2
+            * (
+                1.0 / 720.0
+                - x2
+                * (
+                    1.0 / 40320.0
+                    - x2 * (1.0 / 3628800.0 - x2 * (1.0 / 479001600.0 - x2 * (1.0 / 87178291200.0)))
+                )
+            )
+        )
+    )
+    s, c = 2.0 * s * c, c * c - s * s
+    return 2.0 * s * c, c * c - s * s
+
+
 @numba.njit(cache=True, fastmath=True)
 def _lb_block(
     b0,
@@ -473,8 +515,7 @@ def _lb_block(
             if amax < m:
                 m = amax
             a_s = sg * m
-            ca = np.cos(a)
-            sa = np.sin(a)
+            sa, ca = _sincos(a)
             ue = u if u > umin else umin
             q = qrate[n, b] if has_q else 0.0
             inv_ue = 1.0 / ue

@@ -260,3 +260,43 @@ def test_start_times_uniform_in_window_and_seeded():
     # Uniform: mean within 4 standard errors of the mid-window (sd = span / sqrt(12)).
     span = W1 - W0
     assert abs(a.mean() - (W0 + span / 2)) < 4 * span / np.sqrt(12 * a.size)
+
+
+def test_speed_profiles_equal_direct_table_lookup():
+    """The marcher's per-step speed profiles reproduce PerformanceTables.lookup at any speed.
+
+    A random table on an uneven grid; both are multilinear on the same nodes, so they agree to
+    rounding (the profiles interpolate in (Hs, Tp, heading) first, then in speed).
+    """
+    import xarray as xr
+
+    from wavefoil_routes.constants import KNOT
+    from wavefoil_routes.tables.lookup import PerformanceTables
+    from wavefoil_routes.voyage.simulate import _GridTables, _SpeedProfiles
+
+    rng = np.random.default_rng(0)
+    hs, tp = np.array([0.0, 1.0, 2.5, 8.0]), np.array([3.0, 6.0, 11.0, 22.0])
+    hd, spd = np.array([0.0, 45.0, 90.0, 135.0, 180.0]), np.array([0.0, 3.0, 9.0, 12.0, 18.0])
+    d4 = ("hs_m", "tp_s", "heading_deg", "speed_kn")
+    shape = (4, 4, 5, 5)
+    ds = xr.Dataset(
+        {
+            "foil_thrust_n": (("thrust_model", *d4), rng.normal(size=(2, *shape)) * 1e4),
+            "emerged_time_frac": (d4, rng.uniform(size=shape)),
+            "added_resistance_per_hs2": (d4[1:], rng.uniform(size=shape[1:]) * 1e3),
+            "added_resistance_foils_per_hs2": (d4[1:], rng.uniform(size=shape[1:]) * 1e3),
+        },
+        coords={"thrust_model": ["quasi-static", "leishman-beddoes"], "hs_m": hs, "tp_s": tp,
+                "heading_deg": hd, "speed_kn": spd},
+    )  # fmt: skip
+    tabs = PerformanceTables(ds, "random")
+    models = ["quasi-static", "leishman-beddoes"]
+    n = 200
+    h, t = rng.uniform(0, 8, n), rng.uniform(3, 22, n)
+    b, v = rng.uniform(-np.pi, 2 * np.pi, n), rng.uniform(0, 18 * KNOT, n)
+    prof = _SpeedProfiles(tabs, models, h, t, b, None, _GridTables.from_tables(tabs, models))
+    for m in models:
+        ref = tabs.lookup(h, t, b, v, m)
+        for name in ("foil_thrust_n", "added_resistance_n", "added_resistance_foils_n",
+                     "emerged_time_frac"):  # fmt: skip
+            np.testing.assert_allclose(prof.get(name, v, m), ref[name], rtol=1e-10, atol=1e-9)

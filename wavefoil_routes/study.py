@@ -17,8 +17,9 @@ notebook can do the same::
 
 A study is split into *units* (route, direction, brake power): the ship without foils is the same
 for every thrust model and for the zero-thrust variant, so these share one simulation of their
-unit. Each unit's voyage slots are cut into chunks of at most ``chunk_voyages`` voyages; a chunk
-is one task for joblib (``n_jobs`` local processes, or a Dask cluster with ``backend="dask"``).
+unit. The (unit, voyage slot) pairs of all units are cut into chunks of at most
+``chunk_voyages`` voyages, each marched as one vectorised batch; a chunk is one task for joblib
+(``n_jobs`` local processes, or a Dask cluster with ``backend="dask"``).
 Results do not depend on ``n_jobs``, the backend or the chunk size (see
 :mod:`wavefoil_routes.voyage.simulate` for the random streams).
 """
@@ -26,6 +27,7 @@ Results do not depend on ``n_jobs``, the backend or the chunk size (see
 from __future__ import annotations
 
 import dataclasses
+import os
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -48,7 +50,7 @@ from .voyage.simulate import (
     ShipPhysics,
     UnitResult,
     VoyageRules,
-    simulate_unit,
+    simulate_lanes,
     stream_key,
 )
 
@@ -67,6 +69,9 @@ __all__ = [
 BACKENDS = ("loky", "dask")
 
 _J_PER_KWH = 3.6e6
+
+#: Largest default number of voyages marched together in one task.
+MAX_CHUNK_VOYAGES = 20_000
 
 
 def load_study(path: Path | str) -> StudyConfig:
@@ -366,34 +371,42 @@ def check_study(study: StudyConfig, tables: Any = None) -> dict[str, Any]:
 # --------------------------------------------------------------------------------------------
 
 
-def _run_task(study: StudyConfig, unit: Unit, slots: np.ndarray, tables: Any = None) -> UnitResult:
-    """One chunk of voyage slots of one unit (runs in a worker process)."""
+def _run_task(
+    study: StudyConfig, unit_ids: np.ndarray, slots: np.ndarray, tables: Any = None
+) -> UnitResult:
+    """One chunk of (unit, slot) voyages of a study, marched together (runs in a worker)."""
     ctx = _context(study)
     tabs = ctx.tables(tables)
-    route = ctx.routes[(unit.route, unit.direction)]
-    res = simulate_unit(
-        route,
+    units = study_units(study)
+    keys = sorted({(u.route, u.direction) for u in units})
+    routes = [ctx.routes[k] for k in keys]
+    bound = int(np.floor(study.n_voyages * study.max_attempts_factor))
+    res = simulate_lanes(
+        routes,
         ctx.sample,
         ctx.physics_for(tabs),
         tabs,
-        unit.brake_power_kw * 1e3,
         VoyageRules.from_study(study),
         study_variants(study),
         seed=study.seed,
-        key=stream_key(unit.route, unit.direction),
+        unit=unit_ids,
         slots=slots,
-        n_voyages_unit=study.n_voyages,
+        unit_route=[keys.index((u.route, u.direction)) for u in units],
+        unit_power_w=[u.brake_power_kw * 1e3 for u in units],
+        unit_key=[stream_key(u.route, u.direction) for u in units],
+        unit_max_draws=[bound] * len(units),
         window_start_s=_epoch_s(study.window.start),
         window_end_s=_epoch_s(study.window.end),
-        label=unit.label,
+        unit_label=[u.label for u in units],
     )
-    res.meta["unit"] = unit
-    res.meta["route_length_m"] = route.length_m
     return res
 
 
-def _chunks(n: int, size: int) -> list[np.ndarray]:
-    return [np.arange(i, min(i + size, n)) for i in range(0, n, size)]
+def _chunks(n_units: int, n_voyages: int, size: int) -> list[tuple[np.ndarray, np.ndarray]]:
+    """(unit, slot) pairs of a study in chunks of at most ``size`` voyages."""
+    unit = np.repeat(np.arange(n_units), n_voyages)
+    slot = np.tile(np.arange(n_voyages), n_units)
+    return [(unit[i : i + size], slot[i : i + size]) for i in range(0, unit.size, size)]
 
 
 def _voyage_rows(study: StudyConfig, unit: Unit, res: UnitResult) -> pd.DataFrame:
@@ -516,8 +529,8 @@ def _parallel_results(
         return res
 
     if n_jobs == 1 and backend != "dask":
-        for unit, slots in tasks:
-            yield tick(_run_task(study, unit, slots, tables))
+        for unit_ids, slots in tasks:
+            yield tick(_run_task(study, unit_ids, slots, tables))
         return
 
     import joblib
@@ -557,7 +570,7 @@ def run_study(
     scheduler: str | None = None,
     progress: Callable[[int], None] | None = None,
     tables: Any = None,
-    chunk_voyages: int = 500,
+    chunk_voyages: int | None = None,
     out_dir: Path | str | None = None,
     connect_timeout_s: float = 10.0,
 ) -> StudyResults:
@@ -579,8 +592,10 @@ def run_study(
         Called with the number of voyages completed by each finished task.
     tables : PerformanceTables, optional
         Tables to use instead of the ship's shipped/cached tables (tests, what-if studies).
-    chunk_voyages : int
-        Largest number of voyages per task; affects speed and memory, never the results.
+    chunk_voyages : int, optional
+        Largest number of voyages per task (voyages of all units are marched together); default
+        the study's voyages split evenly over the workers, at most :data:`MAX_CHUNK_VOYAGES`.
+        Affects speed and memory, never the results.
     out_dir : path, optional
         If given, checked for writability before any work and the tables are written there.
     connect_timeout_s : float
@@ -605,35 +620,36 @@ def run_study(
         study = load_study(study)
     if backend not in BACKENDS:
         raise UserInputError(f"unknown backend '{backend}' (valid: {', '.join(BACKENDS)})")
-    if chunk_voyages < 1:
+    if chunk_voyages is not None and chunk_voyages < 1:
         raise UserInputError(f"chunk_voyages must be >= 1 (got {chunk_voyages})")
     if out_dir is not None:
         check_output_dir(out_dir)
     t_start = time.perf_counter()
     facts = check_study(study, tables)
     units = study_units(study)
-    tasks = [(u, s) for u in units for s in _chunks(study.n_voyages, chunk_voyages)]
-    by_unit: dict[Unit, list[UnitResult]] = {u: [] for u in units}
+    total = len(units) * study.n_voyages
+    if chunk_voyages is None:  # one batch per worker: the widest vectorisation
+        workers = max(1, n_jobs if n_jobs > 0 else (os.cpu_count() or 1))
+        chunk_voyages = min(MAX_CHUNK_VOYAGES, -(-total // workers))
+    tasks = _chunks(len(units), study.n_voyages, chunk_voyages)
     stream = _parallel_results(
         tasks, study, tables, n_jobs, backend, scheduler, progress, connect_timeout_s
     )
-    for res in stream:
-        by_unit[res.meta["unit"]].append(res)
+    parts = list(stream)
+    all_res = UnitResult.concatenate(parts)
 
     frames = []
     n_aborted: dict[tuple, int] = {}
     n_draws = 0
-    n_steps = 0
     bound = int(np.floor(study.n_voyages * study.max_attempts_factor))
-    for unit in units:
-        res = UnitResult.concatenate(by_unit[unit])
+    for i, unit in enumerate(units):
+        res = all_res.select(i)
         if res.n_draws > bound:
             raise ModelError(
                 f"{unit.label}: {res.n_draws} draws for {study.n_voyages} voyages exceed "
                 f"n_voyages x max_attempts_factor = {bound}"
             )
         n_draws += res.n_draws
-        n_steps += res.n_steps
         df = _voyage_rows(study, unit, res)
         frames.append(df)
         for var in study_variants(study):
@@ -647,7 +663,8 @@ def run_study(
         "package_version": __version__,
         **facts,
         "n_draws": n_draws,
-        "n_steps": n_steps,
+        "n_voyage_steps": all_res.n_steps,
+        "n_tasks": len(tasks),
         "n_jobs": n_jobs,
         "backend": backend,
         "run_seconds": round(time.perf_counter() - t_start, 3),

@@ -44,7 +44,7 @@ from typing import TYPE_CHECKING, Any, Protocol
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..errors import ModelError
+from ..errors import ModelError, UserInputError
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..config import ShipConfig, StudyConfig
@@ -64,6 +64,7 @@ __all__ = [
     "draw_start_times",
     "march",
     "simulate_unit",
+    "simulate_lanes",
 ]
 
 #: Names of the sea-state fields a sampler returns (hindcast/track.py ``sample_along``).
@@ -380,27 +381,128 @@ def _interp_rows(nodes: np.ndarray, values: np.ndarray, v: np.ndarray) -> np.nda
     return values[r, i] * (1.0 - w) + values[r, i + 1] * w
 
 
+def _locate(name: str, nodes: np.ndarray, x: np.ndarray, unit: str):
+    """Lower node index and upper-node weight on a grid axis, or a clear error outside it."""
+    lo, hi = nodes[0], nodes[-1]
+    span = 1e-9 * max(1.0, abs(hi - lo))
+    bad = ~((x >= lo - span) & (x <= hi + span))
+    if bad.any():
+        v = x[bad].flat[0]
+        raise UserInputError(
+            f"{name} = {v:.6g} {unit} is outside the performance table ({lo:g}-{hi:g} {unit})"
+        )
+    x = np.clip(x, lo, hi)
+    i = np.clip(np.searchsorted(nodes, x, side="right") - 1, 0, nodes.size - 2)
+    return i, (x - nodes[i]) / (nodes[i + 1] - nodes[i])
+
+
+def _corners(values: np.ndarray, located: list[tuple[np.ndarray, np.ndarray]]) -> np.ndarray:
+    """Multilinear interpolation over the leading axes of ``values``, keeping the last axis."""
+    out = 0.0
+    for corner in range(1 << len(located)):
+        idx, w = [], 1.0
+        for d, (i, wd) in enumerate(located):
+            up = (corner >> d) & 1
+            idx.append(i + up)
+            w = w * (wd if up else 1.0 - wd)
+        out = out + w[:, None] * values[tuple(idx)]
+    return np.asarray(out, dtype=float)
+
+
+class _GridTables:
+    """The fields the marcher needs from a performance-table Dataset (tables/store.py layout).
+
+    Evaluates, per time step, every field at all speed nodes for every voyage by multilinear
+    interpolation over (Hs, Tp, heading) -- the same numbers as ``PerformanceTables.lookup``,
+    which is multilinear on the same nodes, without its other fields.
+    """
+
+    def __init__(self, ds, models: Sequence[str]):
+        from ..constants import KNOT
+
+        d4 = ("hs_m", "tp_s", "heading_deg", "speed_kn")
+        self.hs = np.asarray(ds["hs_m"].values, float)
+        self.tp = np.asarray(ds["tp_s"].values, float)
+        self.head = np.radians(np.asarray(ds["heading_deg"].values, float))
+        self.speed = np.asarray(ds["speed_kn"].values, float) * KNOT
+        self.thrust = {
+            m: ds["foil_thrust_n"].sel(thrust_model=m).transpose(*d4).values.astype(float)
+            for m in models
+        }
+        self.raw = ds["added_resistance_per_hs2"].transpose(*d4[1:]).values.astype(float)
+        self.raw_f = ds["added_resistance_foils_per_hs2"].transpose(*d4[1:]).values.astype(float)
+        self.emerged = (
+            ds["emerged_time_frac"].transpose(*d4).values.astype(float)
+            if "emerged_time_frac" in ds
+            else None
+        )
+
+    @classmethod
+    def from_tables(cls, tables: Any, models: Sequence[str]) -> _GridTables | None:
+        ds = getattr(tables, "ds", None)
+        need = {"foil_thrust_n", "added_resistance_per_hs2", "added_resistance_foils_per_hs2"}
+        if ds is None or not need <= set(getattr(ds, "data_vars", ())):
+            return None
+        try:
+            known = {str(m) for m in ds["thrust_model"].values}
+        except KeyError:
+            return None
+        missing = [m for m in models if m not in known]
+        if missing:
+            raise UserInputError(
+                f"unknown thrust_model '{missing[0]}' (valid: {', '.join(sorted(known))})"
+            )
+        return cls(ds, models)
+
+    def at_nodes(self, hs, tp, beta, models) -> dict[tuple[str, str], np.ndarray]:
+        lh = _locate("hs_m", self.hs, hs, "m")
+        lt = _locate("tp_s", self.tp, tp, "s")
+        lb = _locate("heading_rad", self.head, np.abs(np.angle(np.exp(1j * beta))), "rad")
+        hs2 = (hs * hs)[:, None]
+        out = {
+            ("added_resistance_n", ""): hs2 * _corners(self.raw, [lt, lb]),
+            ("added_resistance_foils_n", ""): hs2 * _corners(self.raw_f, [lt, lb]),
+        }
+        if self.emerged is not None:
+            out[("emerged_time_frac", "")] = _corners(self.emerged, [lh, lt, lb])
+        else:
+            out[("emerged_time_frac", "")] = np.zeros((hs.size, self.speed.size))
+        for m in models:
+            out[("foil_thrust_n", m)] = _corners(self.thrust[m], [lh, lt, lb])
+        return out
+
+
 class _SpeedProfiles:
     """Table values of one time step as functions of speed, for every voyage of the step.
 
-    With speed nodes (tables linear in speed between them) the tables are looked up once per
-    thrust model at (voyage, speed node) and interpolated in speed afterwards: the same numbers
-    as a direct look-up, without a table look-up inside every root-finder iteration.
+    With tables that are linear in speed between known nodes, every field is evaluated once at
+    (voyage, speed node) and interpolated in speed afterwards: the same numbers as a direct
+    look-up, without a table look-up inside every root-finder iteration. Other tables are
+    looked up directly.
     """
 
-    def __init__(self, tables, models, hs, tp, beta, nodes):
+    _PER_MODEL = ("foil_thrust_n",)
+
+    def __init__(self, tables, models, hs, tp, beta, nodes, grid: _GridTables | None = None):
         self.tables, self.hs, self.tp, self.beta, self.nodes = tables, hs, tp, beta, nodes
         self.at_nodes = None
-        if nodes is not None:
+        self.grid = None
+        if grid is not None:
+            self.grid = grid.at_nodes(hs, tp, beta, models)
+            self.nodes = grid.speed
+        elif nodes is not None:
             col = (hs[:, None], tp[:, None], beta[:, None], nodes[None, :])
             self.at_nodes = {m: tables.lookup(*col, m) for m in models}
 
     def get(self, name: str, v: np.ndarray, model: str) -> np.ndarray:
-        if self.at_nodes is None:
+        if self.grid is not None:
+            vals = self.grid[(name, model if name in self._PER_MODEL else "")]
+        elif self.at_nodes is not None:
+            vals = np.asarray(self.at_nodes[model][name], dtype=float)
+        else:
             return np.asarray(
                 self.tables.lookup(self.hs, self.tp, self.beta, v, model)[name], dtype=float
             )
-        vals = np.asarray(self.at_nodes[model][name], dtype=float)
         return _interp_rows(self.nodes, vals, v)
 
 
@@ -421,35 +523,41 @@ def _where_text(lat, lon, t_s) -> str:
 
 
 def march(
-    route: Route,
+    route: Route | Sequence[Route],
     sample: SeaStateSampler,
     physics: ShipPhysics,
     tables: TableLookup,
-    brake_power_w: float,
+    brake_power_w: float | ArrayLike,
     start_s: ArrayLike,
     rules: VoyageRules,
     variants: Sequence[FoilVariant],
+    route_index: ArrayLike | None = None,
 ) -> VoyageBatch:
-    """March a batch of voyages along a route once, all at one constant brake power.
+    """March a batch of voyages along their routes once, each at its constant brake power.
+
+    Voyages of several routes and powers can share one batch (one array element each), so
+    the per-step work is vectorised across all of them.
 
     Parameters
     ----------
-    route : Route
-        The route in the direction sailed.
+    route : Route or sequence of Route
+        The route(s), in the direction sailed.
     sample : SeaStateSampler
         Sea state and wind at (lat, lon, time).
     physics : ShipPhysics
         Calm-water and wind resistance, speed solver and efficiencies of the ship.
     tables : TableLookup
         Added resistance with and without foils, foil thrust and emergence.
-    brake_power_w : float
-        Constant brake power of the ship without foils. [W]
+    brake_power_w : float or array_like
+        Constant brake power of the ship without foils, scalar or shape (n,). [W]
     start_s : array_like
         Start times, seconds since the Unix epoch, shape (n,). [s]
     rules : VoyageRules
         Step, retraction and abort limits.
     variants : sequence of FoilVariant
         Foil models evaluated on the same voyages (they share the ship without foils).
+    route_index : array_like of int, optional
+        Route of each voyage, shape (n,), indexing ``route``; default all the first.
 
     Returns
     -------
@@ -459,8 +567,15 @@ def march(
     n, nv = start.size, len(variants)
     if nv == 0:
         raise ValueError("march needs at least one foil variant")
-    length = float(route.length_m)
-    p_b = float(brake_power_w)
+    routes = [route] if not isinstance(route, Sequence) else list(route)
+    ridx = (
+        np.zeros(n, dtype=np.int64)
+        if route_index is None
+        else np.broadcast_to(np.asarray(route_index, dtype=np.int64), (n,))
+    )
+    lengths = np.array([float(r.length_m) for r in routes])
+    length = lengths[ridx]
+    p_all = np.broadcast_to(np.asarray(brake_power_w, dtype=float), (n,)).copy()
     eta = physics.eta_d * physics.eta_s
     models = sorted({v.thrust_model for v in variants})
     tp_lo, tp_hi = rules.tp_range_s
@@ -474,16 +589,22 @@ def march(
     e_f = np.zeros((nv, n))
     t_ret = np.zeros((nv, n))
     t_em = np.zeros((nv, n))
-    max_dt_total = None
+    t_limit = np.full(n, np.inf)
     model0 = models[0]  # the ship without foils does not depend on the thrust model
     nodes = table_speed_nodes(tables)
+    grid = _GridTables.from_tables(tables, models)
 
     while active.any():
         idx = np.flatnonzero(active)
         m = idx.size
-        lat, lon, course = route.position(s[idx])
-        course = np.broadcast_to(np.asarray(course, dtype=float), (m,))
-        sea = _sea_state_si(sample(np.asarray(lat), np.asarray(lon), t[idx]), m)
+        lat, lon, course = np.empty(m), np.empty(m), np.empty(m)
+        r_here = ridx[idx]
+        for k, rt in enumerate(routes):
+            sel = r_here == k
+            if sel.any():
+                la, lo, co = rt.position(s[idx[sel]])
+                lat[sel], lon[sel], course[sel] = la, lo, co
+        sea = _sea_state_si(sample(lat, lon, t[idx]), m)
         hs, tp = sea["hs"], sea["tp"]
         bad = ~(np.isfinite(hs) & np.isfinite(tp)) | (hs > rules.abort_hs_m)
         bad |= (tp < tp_lo) | (tp > tp_hi)
@@ -493,33 +614,36 @@ def march(
             ok = ~bad
             if not ok.any():
                 continue
-            idx, lat, lon, course = idx[ok], np.asarray(lat)[ok], np.asarray(lon)[ok], course[ok]
+            idx, lat, lon, course = idx[ok], lat[ok], lon[ok], course[ok]
             sea = {k: v[ok] for k, v in sea.items()}
             hs, tp, m = sea["hs"], sea["tp"], idx.size
+        p_b = p_all[idx]
         beta = relative_wave_heading(course, sea["wave_dir_from"])
         ws, wd = sea["wind_speed"], sea["wind_dir_from"]
-        prof = _SpeedProfiles(tables, models, hs, tp, beta, nodes)
+        prof = _SpeedProfiles(tables, models, hs, tp, beta, nodes, grid)
 
         def resistance_no_foils(v, prof=prof, course=course, ws=ws, wd=wd):
             wave = prof.get("added_resistance_n", v, model0)
             return physics.calm_resistance(v) + physics.wind_resistance(v, course, ws, wd) + wave
 
         v = physics.speed_for_power(
-            np.full(m, p_b), resistance_no_foils, physics.eta_d, physics.eta_s, physics.v_max_m_s
+            p_b, resistance_no_foils, physics.eta_d, physics.eta_s, physics.v_max_m_s
         )
         v = np.asarray(v, dtype=float)
         bad_v = ~np.isfinite(v) | (v <= 0)
         if bad_v.any():
             j = int(np.flatnonzero(bad_v)[0])
             raise ModelError(
-                f"no speed balances the brake power {p_b / 1e3:.0f} kW "
+                f"no speed balances the brake power {p_b[j] / 1e3:.0f} kW "
                 f"{_where_text(lat[j], lon[j], t[idx[j]])} (Hs {hs[j]:.2f} m, Tp {tp[j]:.2f} s); "
                 f"the speed search bracket is 0-{physics.v_max_m_s:.1f} m/s"
             )
-        if max_dt_total is None:  # calm-ish reference duration of the first step
-            max_dt_total = rules.max_duration_factor * length / max(float(np.median(v)), 1e-3)
+        first = ~np.isfinite(t_limit[idx])
+        if first.any():  # a voyage taking this many times its first-step duration is stuck
+            i1 = idx[first]
+            t_limit[i1] = rules.max_duration_factor * length[i1] / v[first]
 
-        remaining = length - s[idx]
+        remaining = length[idx] - s[idx]
         last = v * rules.time_step_s >= remaining
         dt = np.where(last, remaining / v, rules.time_step_s)
 
@@ -543,16 +667,16 @@ def march(
             t_ret[k, idx] += np.where(retract, dt, 0.0)
             t_em[k, idx] += em * dt
 
-        s[idx] = np.where(last, length, s[idx] + v * dt)
+        s[idx] = np.where(last, length[idx], s[idx] + v * dt)
         t[idx] += dt
         n_steps[idx] += 1
         active[idx[last]] = False
-        late = active & (t - start > max_dt_total)
+        late = active & (t - start > t_limit)
         if late.any():
             j = int(np.flatnonzero(late)[0])
             raise ModelError(
                 f"voyage starting {np.datetime64(int(start[j]), 's')} has not arrived after "
-                f"{(t[j] - start[j]) / 3600:.0f} h ({s[j] / 1e3:.0f} of {length / 1e3:.0f} km)"
+                f"{(t[j] - start[j]) / 3600:.0f} h ({s[j] / 1e3:.0f} of {length[j] / 1e3:.0f} km)"
             )
 
     return VoyageBatch(
@@ -575,9 +699,9 @@ def march(
 
 @dataclass
 class UnitResult:
-    """Completed voyages of some slots of one unit (route, direction, brake power).
+    """Completed voyages of some slots of one or more units (route, direction, brake power).
 
-    Arrays of shape (n,) in slot order unless stated; ``v`` indexes ``variants``.
+    Arrays of shape (n,) in (unit, slot) order unless stated; ``v`` indexes ``variants``.
 
     Attributes
     ----------
@@ -586,7 +710,8 @@ class UnitResult:
     start_s, duration_s, distance_m : as in :class:`VoyageBatch`. [s], [s], [m]
     energy_no_foils_j : [J]; energy_foils_j, retracted_s, emerged_s : (n_variants, n). [J], [s]
     n_draws : total draws made for these slots (completed + aborted).
-    n_steps : total marching steps (a cost figure).
+    n_steps : total voyage-steps marched (a cost figure).
+    unit : unit number of each voyage (0 when there is one unit).
     """
 
     slots: np.ndarray
@@ -600,39 +725,177 @@ class UnitResult:
     emerged_s: np.ndarray
     n_draws: int
     n_steps: int
+    unit: np.ndarray | None = None
     meta: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if self.unit is None:
+            self.unit = np.zeros(self.slots.shape, dtype=np.int64)
 
     @property
     def n_aborted(self) -> int:
         """Aborted draws of these slots."""
         return int(self.attempt.sum())
 
+    _LANE = ("slots", "attempt", "start_s", "duration_s", "distance_m", "energy_no_foils_j",
+             "unit")  # fmt: skip
+    _VARIANT = ("energy_foils_j", "retracted_s", "emerged_s")
+
+    def _take(self, index: np.ndarray, n_steps: int) -> UnitResult:
+        kw = {k: getattr(self, k)[index] for k in self._LANE}
+        kw.update({k: getattr(self, k)[:, index] for k in self._VARIANT})
+        n_draws = int(index.size + kw["attempt"].sum())
+        return UnitResult(**kw, n_draws=n_draws, n_steps=n_steps, meta=dict(self.meta))
+
+    def select(self, unit: int) -> UnitResult:
+        """The voyages of one unit (``n_steps`` is not split and set to 0)."""
+        return self._take(np.flatnonzero(self.unit == unit), 0)
+
     @staticmethod
     def concatenate(parts: Sequence[UnitResult]) -> UnitResult:
-        """Join results of disjoint slot sets of one unit, in slot order."""
+        """Join results of disjoint (unit, slot) sets, in (unit, slot) order."""
         if not parts:
             raise ValueError("nothing to concatenate")
-        slots = np.concatenate([p.slots for p in parts])
-        order = np.argsort(slots, kind="stable")
-
-        def cat(name: str, axis: int = 0) -> np.ndarray:
-            a = np.concatenate([getattr(p, name) for p in parts], axis=axis)
-            return np.take(a, order, axis=axis)
-
-        return UnitResult(
-            slots=slots[order],
-            attempt=cat("attempt"),
-            start_s=cat("start_s"),
-            duration_s=cat("duration_s"),
-            distance_m=cat("distance_m"),
-            energy_no_foils_j=cat("energy_no_foils_j"),
-            energy_foils_j=cat("energy_foils_j", 1),
-            retracted_s=cat("retracted_s", 1),
-            emerged_s=cat("emerged_s", 1),
+        joined = UnitResult(
+            **{k: np.concatenate([getattr(p, k) for p in parts]) for k in UnitResult._LANE},
+            **{
+                k: np.concatenate([getattr(p, k) for p in parts], axis=1)
+                for k in UnitResult._VARIANT
+            },
             n_draws=sum(p.n_draws for p in parts),
             n_steps=sum(p.n_steps for p in parts),
             meta=dict(parts[0].meta),
         )
+        order = np.lexsort((joined.slots, joined.unit))
+        out = joined._take(order, joined.n_steps)
+        out.n_draws = joined.n_draws
+        return out
+
+
+def simulate_lanes(
+    routes: Sequence[Route],
+    sample: SeaStateSampler,
+    physics: ShipPhysics,
+    tables: TableLookup,
+    rules: VoyageRules,
+    variants: Sequence[FoilVariant],
+    *,
+    seed: int,
+    unit: ArrayLike,
+    slots: ArrayLike,
+    unit_route: ArrayLike,
+    unit_power_w: ArrayLike,
+    unit_key: ArrayLike,
+    unit_max_draws: ArrayLike,
+    window_start_s: float,
+    window_end_s: float,
+    unit_label: Sequence[str] | None = None,
+) -> UnitResult:
+    """Complete voyages for (unit, slot) pairs of several units, redrawing every aborted one.
+
+    All voyages are marched together (one :func:`march` per round of draws). Every slot first
+    draws attempt 0; the slots whose voyage was aborted draw again with attempt 1, and so on. A
+    slot's result depends only on (seed, its unit's key, slot) and the models, never on the
+    other voyages in the call.
+
+    Parameters
+    ----------
+    routes : sequence of Route
+        Routes in the direction sailed.
+    sample, physics, tables, rules, variants
+        As in :func:`march`.
+    seed : int
+        Study seed.
+    unit, slots : array_like of int, shape (n,)
+        Unit number and voyage slot of each voyage to complete.
+    unit_route : array_like of int, shape (n_units,)
+        Route (index into ``routes``) of each unit.
+    unit_power_w : array_like, shape (n_units,)
+        Brake power of the ship without foils of each unit. [W]
+    unit_key : array_like of int, shape (n_units,)
+        Random-stream key of each unit (:func:`stream_key` of its route and direction).
+    unit_max_draws : array_like of int, shape (n_units,)
+        Draw limit of each unit (its ``n_voyages * max_attempts_factor``); a
+        :class:`~wavefoil_routes.errors.ModelError` when a unit's draws here exceed it.
+    window_start_s, window_end_s : float
+        Window of start times, seconds since the Unix epoch. [s]
+    unit_label : sequence of str, optional
+        Names of the units in error messages.
+
+    Returns
+    -------
+    UnitResult
+    """
+    slots = np.atleast_1d(np.asarray(slots, dtype=np.int64))
+    lane_unit = np.broadcast_to(np.asarray(unit, dtype=np.int64), slots.shape).copy()
+    u_route = np.atleast_1d(np.asarray(unit_route, dtype=np.int64))
+    u_power = np.atleast_1d(np.asarray(unit_power_w, dtype=float))
+    u_key = [int(k) for k in np.atleast_1d(np.asarray(unit_key, dtype=object))]
+    u_max = np.atleast_1d(np.asarray(unit_max_draws, dtype=np.int64))
+    n, nv, nu = slots.size, len(variants), u_route.size
+    attempt = np.zeros(n, dtype=np.int64)
+    out_start = np.zeros(n)
+    out_dur = np.zeros(n)
+    out_dist = np.zeros(n)
+    out_enf = np.zeros(n)
+    out_ef = np.zeros((nv, n))
+    out_ret = np.zeros((nv, n))
+    out_em = np.zeros((nv, n))
+    pending = np.arange(n)
+    draws = np.zeros(nu, dtype=np.int64)
+    n_steps = 0
+    while pending.size:
+        want = draws + np.bincount(lane_unit[pending], minlength=nu)
+        over = np.flatnonzero(want > u_max)
+        if over.size:
+            u = int(over[0])
+            left = int(np.sum(lane_unit[pending] == u))
+            label = unit_label[u] if unit_label is not None else f"unit {u}"
+            raise ModelError(
+                f"{label}: {draws[u]} draws left {left} voyages incomplete (limit n_voyages x "
+                f"max_attempts_factor = {u_max[u]} draws); the hindcast meets Hs > "
+                f"{rules.abort_hs_m} m or Tp outside {rules.tp_range_s[0]}-"
+                f"{rules.tp_range_s[1]} s too often on this route"
+            )
+        pu = lane_unit[pending]
+        starts = np.empty(pending.size)
+        for u in np.unique(pu):
+            sel = pu == u
+            starts[sel] = draw_start_times(
+                seed, u_key[u], slots[pending[sel]], attempt[pending[sel]],
+                window_start_s, window_end_s,
+            )  # fmt: skip
+        batch = march(
+            routes, sample, physics, tables, u_power[pu], starts, rules, variants,
+            route_index=u_route[pu],
+        )  # fmt: skip
+        draws = want
+        n_steps += int(batch.n_steps.sum())
+        ok = ~batch.aborted
+        done = pending[ok]
+        out_start[done] = batch.start_s[ok]
+        out_dur[done] = batch.duration_s[ok]
+        out_dist[done] = batch.distance_m[ok]
+        out_enf[done] = batch.energy_no_foils_j[ok]
+        out_ef[:, done] = batch.energy_foils_j[:, ok]
+        out_ret[:, done] = batch.retracted_s[:, ok]
+        out_em[:, done] = batch.emerged_s[:, ok]
+        pending = pending[~ok]
+        attempt[pending] += 1
+    return UnitResult(
+        slots=slots,
+        attempt=attempt,
+        start_s=out_start,
+        duration_s=out_dur,
+        distance_m=out_dist,
+        energy_no_foils_j=out_enf,
+        energy_foils_j=out_ef,
+        retracted_s=out_ret,
+        emerged_s=out_em,
+        n_draws=int(draws.sum()),
+        n_steps=n_steps,
+        unit=lane_unit,
+    )
 
 
 def simulate_unit(
@@ -652,11 +915,7 @@ def simulate_unit(
     window_end_s: float,
     label: str = "",
 ) -> UnitResult:
-    """Complete voyages for the given slots of a unit, redrawing every aborted one.
-
-    Every slot first draws attempt 0; the slots whose voyage was aborted draw again with attempt
-    1, and so on. A slot's result therefore depends only on (seed, key, slot) and the models,
-    not on the other slots in the call.
+    """Complete voyages for the given slots of one unit (:func:`simulate_lanes` for one unit).
 
     Parameters
     ----------
@@ -680,55 +939,11 @@ def simulate_unit(
     -------
     UnitResult
     """
-    slots = np.atleast_1d(np.asarray(slots, dtype=np.int64))
-    n, nv = slots.size, len(variants)
-    max_draws = int(np.floor(n_voyages_unit * rules.max_attempts_factor))
-    attempt = np.zeros(n, dtype=np.int64)
-    out_start = np.zeros(n)
-    out_dur = np.zeros(n)
-    out_dist = np.zeros(n)
-    out_enf = np.zeros(n)
-    out_ef = np.zeros((nv, n))
-    out_ret = np.zeros((nv, n))
-    out_em = np.zeros((nv, n))
-    pending = np.arange(n)
-    n_draws = 0
-    n_steps = 0
-    while pending.size:
-        if n_draws + pending.size > max_draws:
-            raise ModelError(
-                f"{label or 'unit'}: {n_draws} draws completed only {n - pending.size} of {n} "
-                f"voyages (limit n_voyages x max_attempts_factor = {max_draws} draws); "
-                f"the hindcast meets Hs > {rules.abort_hs_m} m or Tp outside "
-                f"{rules.tp_range_s[0]}-{rules.tp_range_s[1]} s too often on this route"
-            )
-        starts = draw_start_times(
-            seed, key, slots[pending], attempt[pending], window_start_s, window_end_s
-        )
-        batch = march(route, sample, physics, tables, brake_power_w, starts, rules, variants)
-        n_draws += pending.size
-        n_steps += int(batch.n_steps.sum())
-        ok = ~batch.aborted
-        done = pending[ok]
-        out_start[done] = batch.start_s[ok]
-        out_dur[done] = batch.duration_s[ok]
-        out_dist[done] = batch.distance_m[ok]
-        out_enf[done] = batch.energy_no_foils_j[ok]
-        out_ef[:, done] = batch.energy_foils_j[:, ok]
-        out_ret[:, done] = batch.retracted_s[:, ok]
-        out_em[:, done] = batch.emerged_s[:, ok]
-        pending = pending[~ok]
-        attempt[pending] += 1
-    return UnitResult(
-        slots=slots,
-        attempt=attempt,
-        start_s=out_start,
-        duration_s=out_dur,
-        distance_m=out_dist,
-        energy_no_foils_j=out_enf,
-        energy_foils_j=out_ef,
-        retracted_s=out_ret,
-        emerged_s=out_em,
-        n_draws=n_draws,
-        n_steps=n_steps,
-    )
+    return simulate_lanes(
+        [route], sample, physics, tables, rules, variants,
+        seed=seed, unit=0, slots=slots, unit_route=[0], unit_power_w=[brake_power_w],
+        unit_key=[key],
+        unit_max_draws=[int(np.floor(n_voyages_unit * rules.max_attempts_factor))],
+        window_start_s=window_start_s, window_end_s=window_end_s,
+        unit_label=[label or "unit"],
+    )  # fmt: skip

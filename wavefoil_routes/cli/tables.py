@@ -7,7 +7,7 @@ from pathlib import Path
 
 import typer
 
-from ..config import load_ship
+from ..config import TablesConfig, load_config, load_ship
 from ..errors import UserInputError
 from ._common import MultiValueCommand, TableFormat, emit
 
@@ -15,6 +15,15 @@ app = typer.Typer(
     no_args_is_help=True,
     help="Performance tables: foil thrust, added resistance and kinematics per sea state.",
 )
+
+
+_SETTINGS_HELP = (
+    "YAML of table settings (TablesConfig keys: grids, seed, record...); default built-in"
+)
+
+
+def _settings(path: Path | None) -> TablesConfig | None:
+    return None if path is None else load_config(path, TablesConfig)
 
 
 class ThrustModelOption(str, Enum):
@@ -31,12 +40,15 @@ def build(
     jobs: int = typer.Option(2, "--jobs", min=1, help="Worker processes."),
     force: bool = typer.Option(False, "--force", help="Rebuild even if up to date."),
     quiet: bool = typer.Option(False, "--quiet", help="No progress bar."),
+    settings: Path = typer.Option(None, "--settings", help=_SETTINGS_HELP),
 ) -> None:
     """Build the tables of SHIP.yaml into --out (skipped when the ship config is unchanged)."""
     from ..tables.build import ensure_tables
 
     ship = load_ship(ship_file)
-    path, built = ensure_tables(ship, out, jobs=jobs, progress=not quiet, force=force)
+    path, built = ensure_tables(
+        ship, out, _settings(settings), jobs=jobs, progress=not quiet, force=force
+    )
     typer.echo(f"{'built' if built else 'up to date'}: {path}")
 
 
@@ -51,18 +63,19 @@ def _values(values, option: str, default):
 @app.command("show", cls=MultiValueCommand)
 def show(
     ship_file: Path = typer.Argument(..., metavar="SHIP.yaml", help="Ship config."),
-    hs_m: list[float] = typer.Option(None, "--hs-m", help="Significant wave heights [m]"),
-    tp_s: list[float] = typer.Option(None, "--tp-s", help="Peak periods [s]"),
+    hs_m: list[float] = typer.Option(None, "--hs-m", help="Significant wave heights, m"),
+    tp_s: list[float] = typer.Option(None, "--tp-s", help="Peak periods, s"),
     heading_deg: list[float] = typer.Option(
-        None, "--heading-deg", help="Relative wave headings, 0 following, 180 head seas [deg]"
+        None, "--heading-deg", help="Relative wave headings, deg: 0 following, 180 head seas"
     ),
-    speed_kn: list[float] = typer.Option(None, "--speed-kn", help="Ship speeds [kn]"),
+    speed_kn: list[float] = typer.Option(None, "--speed-kn", help="Ship speeds, kn"),
     thrust_model: ThrustModelOption = typer.Option(
         None, "--thrust-model", help="Only this thrust model (default: both)"
     ),
     tables_dir: Path = typer.Option(
         None, "--tables", help="Folder of table files (default: the package's shipped tables)"
     ),
+    settings: Path = typer.Option(None, "--settings", help=_SETTINGS_HELP),
     fmt: TableFormat = typer.Option(TableFormat.table, "--format", help="Output format."),
     plot: Path = typer.Option(
         None, "--plot", help="Draw thrust and brake power against speed (Figs. 14-16) to FILE.png"
@@ -79,7 +92,7 @@ def show(
     from ..tables.plots import performance_frame, plot_thrust_and_power
 
     ship = load_ship(ship_file)
-    tables = PerformanceTables.open(ship, tables_dir)
+    tables = PerformanceTables.open(ship, tables_dir, _settings(settings))
     hs = _values(hs_m, "--hs-m", (2.5, 3.5, 4.5))
     tp = _values(tp_s, "--tp-s", (9.1,))
     hd = _values(heading_deg, "--heading-deg", (180.0,))

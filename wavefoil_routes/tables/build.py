@@ -233,7 +233,11 @@ def _geometry(ship: ShipConfig):
 
 
 def _foil_spec(ship: ShipConfig) -> FoilModelSpec:
-    return FoilModelSpec(section=ship.foils.section, reynolds_number=ship.foils.reynolds_number)
+    return FoilModelSpec(
+        section=ship.foils.section,
+        reynolds_number=ship.foils.reynolds_number,
+        constants=getattr(ship.foils, "lb_constants", None),
+    )
 
 
 def _run_task(args):

@@ -1,0 +1,86 @@
+"""`wavefoil-routes tables build|show` on a tiny grid (settings file), through the real CLI.
+
+References: the issue's promised columns; brake power from Eq. 1 of the route study with wind 0
+(P = (R_T + dR - T) V / (eta_D eta_S)) recomputed here from the printed columns and the
+calm-water resistance; exit code 2 and a one-line message for bad input.
+"""
+
+from __future__ import annotations
+
+import io
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+from wavefoil_routes.cli import main
+from wavefoil_routes.config import load_ship
+from wavefoil_routes.constants import KNOT
+from wavefoil_routes.ship.resistance import calm_water_resistance
+
+COLUMNS = [
+    "hs_m", "tp_s", "heading_deg", "speed_kn", "thrust_model", "foil_thrust_kn",
+    "added_resistance_kn", "added_resistance_foils_kn", "brake_power_kw", "brake_power_foils_kw",
+    "emerged_time_frac",
+]  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def built(tmp_path_factory, configs):
+    d = tmp_path_factory.mktemp("tables")
+    settings = d / "tiny.yaml"
+    settings.write_text(yaml.safe_dump({
+        "hs_m": [0.0, 2.0, 4.0], "tp_s": [8.0, 10.0], "heading_deg": [90.0, 180.0],
+        "speed_kn": [6.0, 12.0], "record_peak_periods": 20, "record_min_s": 60,
+    }))  # fmt: skip
+    ship = configs / "ship" / "general_cargo.yaml"
+    assert main(["tables", "build", str(ship), "--out", str(d), "--jobs", "1", "--quiet",
+                 "--settings", str(settings)]) == 0  # fmt: skip
+    return ship, d, settings
+
+
+def test_build_writes_one_file_and_skips_when_up_to_date(built, capsys):
+    ship, d, settings = built
+    files = list(d.glob("general_cargo_*.nc"))
+    assert len(files) == 1
+    assert main(["tables", "build", str(ship), "--out", str(d), "--quiet",
+                 "--settings", str(settings)]) == 0  # fmt: skip
+    assert "up to date" in capsys.readouterr().out
+
+
+def test_show_csv_has_the_promised_columns_and_eq1_power(built, capsys, tmp_path):
+    ship, d, settings = built
+    capsys.readouterr()
+    png = tmp_path / "fig.png"
+    rc = main(["tables", "show", str(ship), "--hs-m", "2", "3", "--tp-s", "9", "--heading-deg",
+               "180", "--speed-kn", "6", "9", "12", "--tables", str(d), "--settings",
+               str(settings), "--format", "csv", "--plot", str(png)])  # fmt: skip
+    assert rc == 0
+    df = pd.read_csv(io.StringIO(capsys.readouterr().out))
+    assert list(df.columns) == COLUMNS
+    assert len(df) == 2 * 3 * 2 and set(df.thrust_model) == {"quasi-static", "leishman-beddoes"}
+    assert png.stat().st_size > 10_000
+    cfg = load_ship(ship)
+    v = df.speed_kn.to_numpy() * KNOT
+    rt = calm_water_resistance(cfg, v)
+    eta = cfg.propulsion.eta_d * cfg.propulsion.eta_s
+    p0 = (rt + df.added_resistance_kn * 1e3) * v / eta / 1e3
+    p1 = np.maximum((rt + (df.added_resistance_foils_kn - df.foil_thrust_kn) * 1e3) * v / eta, 0)
+    np.testing.assert_allclose(df.brake_power_kw, p0, rtol=1e-5)
+    np.testing.assert_allclose(df.brake_power_foils_kw, p1 / 1e3, rtol=1e-5, atol=1e-3)
+    one = main(["tables", "show", str(ship), "--hs-m", "2", "--tp-s", "9", "--heading-deg",
+                "180", "--speed-kn", "6", "--tables", str(d), "--settings", str(settings),
+                "--thrust-model", "quasi-static", "--format", "csv"])  # fmt: skip
+    assert one == 0
+    assert set(pd.read_csv(io.StringIO(capsys.readouterr().out)).thrust_model) == {"quasi-static"}
+
+
+def test_show_outside_the_grid_and_missing_tables_exit_2(built, capsys, tmp_path):
+    ship, d, settings = built
+    rc = main(["tables", "show", str(ship), "--hs-m", "5", "--tables", str(d), "--settings",
+               str(settings)])  # fmt: skip
+    assert rc == 2 and "hs_m = 5 m is outside" in capsys.readouterr().err
+    rc = main(["tables", "show", str(ship), "--tables", str(tmp_path)])
+    err = capsys.readouterr().err
+    assert rc == 2 and "tables build" in err and len(err.strip().splitlines()) == 1

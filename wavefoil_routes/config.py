@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 from datetime import datetime
 from pathlib import Path
 from typing import Annotated, Any, Literal, TypeVar
@@ -443,6 +444,12 @@ class TablesConfig(StrictModel):
         0.0, ge=-2, le=2, description="A section is out of water when its submergence < this [m]"
     )
     n_omega_hydro: int = Field(240, ge=40, le=4000, description="Frequencies for RAOs and QTF")
+    omega_hydro_min_rad_s: float = Field(
+        0.14, gt=0, description="Lowest RAO/QTF frequency (fixed, so sub-grids reproduce) [rad/s]"
+    )
+    omega_hydro_max_rad_s: float = Field(
+        10.6, gt=0, description="Highest RAO/QTF frequency [rad/s]"
+    )
 
     @field_validator("hs_m", "tp_s", "heading_deg", "speed_kn")
     @classmethod
@@ -450,6 +457,17 @@ class TablesConfig(StrictModel):
         if len(v) < 2 or any(b <= a for a, b in zip(v[:-1], v[1:], strict=True)):
             raise ValueError("grid must have at least two strictly increasing values")
         return v
+
+    @model_validator(mode="after")
+    def _omega_covers_components(self) -> TablesConfig:
+        lo = self.omega_lo_frac * 2 * math.pi / max(self.tp_s)
+        hi = self.omega_hi_frac * 2 * math.pi / min(self.tp_s)
+        if lo < self.omega_hydro_min_rad_s or hi > self.omega_hydro_max_rad_s:
+            raise ValueError(
+                f"wave components span {lo:.3g}-{hi:.3g} rad/s, outside omega_hydro_min/max_rad_s "
+                f"= {self.omega_hydro_min_rad_s}-{self.omega_hydro_max_rad_s}"
+            )
+        return self
 
 
 # --------------------------------------------------------------------------------------------

@@ -120,10 +120,15 @@ class HydroGrid:
 
 
 def hydro_omega_grid(settings: TablesConfig) -> NDArray:
-    """Log-spaced master frequencies covering every realisation component. [rad/s]"""
-    lo = settings.omega_lo_frac * 2 * np.pi / max(settings.tp_s)
-    hi = settings.omega_hi_frac * 2 * np.pi / min(settings.tp_s)
-    return np.geomspace(0.98 * lo, 1.02 * hi, settings.n_omega_hydro)
+    """Log-spaced master frequencies of the RAOs and QTFs. [rad/s]
+
+    Fixed by the settings (not by the Tp grid), so a sub-grid interpolates the same RAOs and a
+    sub-grid build reproduces the full table at its nodes; the settings check that it covers
+    every realisation component.
+    """
+    return np.geomspace(
+        settings.omega_hydro_min_rad_s, settings.omega_hydro_max_rad_s, settings.n_omega_hydro
+    )
 
 
 def _hydro_headings(settings: TablesConfig) -> NDArray:

@@ -1,9 +1,12 @@
 """Mean foil thrust per sea state, models 1 (quasi-static) and 2 (Leishman-Beddoes), one-way.
 
 One *case* is a (Tp, heading, speed) with a batch of significant wave heights: the unit-Hs
-kinematic series of :mod:`wavefoil_routes.foil.kinematics` are streamed chunk by chunk through
-the force models of :mod:`wavefoil_routes.foil` (their ``*_stats`` forms, which keep running
-sums and no histories) and reduced to, per Hs,
+kinematic series of :mod:`wavefoil_routes.foil.kinematics` are streamed chunk by chunk, scaled to
+every Hs, and reduced without storing histories. Model 2 runs through
+:func:`wavefoil_routes.foil.leishman_beddoes.leishman_beddoes_stats` (its state carried from
+chunk to chunk); model 1, which has no memory, is evaluated inside the kinematics kernel from a
+0.01-deg table of :func:`wavefoil_routes.foil.quasi_static.quasi_static` (tested equal to
+``quasi_static_stats`` on the same series). Per Hs:
 
 * ``foil_thrust_n``: time-mean chordwise force of all sections, both foils, along the ship's x
   axis, ``sum_s 1/2 rho ds_s mean(U^2 c cc)`` (with a pitch setting ``theta_f`` the normal force

@@ -103,9 +103,13 @@ def fig_attached():
         ax[0].plot(ks, np.abs(h) / a0, mk, label=f"L-B, {motion}")
         ax[1].plot(kk, np.angle(ref[motion], deg=True))
         ax[1].plot(ks, np.angle(h, deg=True), mk)
-        err = np.abs(h - (a0 * theodorsen(ks) * (1 + 1j * ks) + 1j * np.pi * ks - np.pi * ks**2 / 2
-                          if motion == "pitch" else a0 * theodorsen(ks) + 1j * np.pi * ks))  # fmt: skip
-        print(motion, "k", ks, "rel. complex error %", np.round(100 * err / np.abs(h), 2))
+        ck = theodorsen(ks)
+        if motion == "pitch":
+            ref_k = a0 * ck * (1 + 1j * ks) + 1j * np.pi * ks - np.pi * ks**2 / 2
+        else:
+            ref_k = a0 * ck + 1j * np.pi * ks
+        err = np.abs(h - ref_k) / np.abs(ref_k)
+        print(motion, "k", ks, "rel. complex error %", np.round(100 * err, 2))
     ax[0].set_ylabel("|C_N / alpha| / CN_alpha")
     ax[1].set_ylabel("phase of C_N re alpha [deg]")
     for x in ax:

@@ -122,7 +122,7 @@ def test_qtf_symmetric_and_zero_in_long_waves(ship):
         pytest.param(
             12.0,
             marks=pytest.mark.xfail(
-                strict=True, reason="bare-hull QTF peak 182 kN/m2 vs L&P 291 kN/m2 (factor 1.60)"
+                strict=True, reason="bare-hull QTF peak 186 kN/m2 vs L&P 291 kN/m2 (factor 1.57)"
             ),
         ),
         18.0,

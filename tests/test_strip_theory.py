@@ -190,3 +190,28 @@ def test_foil_sections_geometry(ship):
     # quarter chord 94.448 m forward of the AP (route study section 2)
     hull_x_ap = fs.x_m[0] - 94.448
     assert hull_x_ap < 0 and np.all(fs.z_m < 0)
+
+
+@pytest.mark.parametrize("shape", [(1.0, 1.0, np.pi / 4), (9.7, 6.0, 0.95), (3.0, 6.0, 0.6)])
+def test_haskind_beam_seas(shape):
+    """2-D Haskind-Newman relation, beam seas, zero speed: the sectional heave exciting force
+    (Froude-Krylov + diffraction) satisfies |X|^2 = rho g^2 b33 / omega for a symmetric section,
+    with b33 from the radiation problem (independent of the excitation code)."""
+    from wavefoil_routes.ship.hull import _hull_from_lewis_sections
+
+    b, t, sigma = shape
+    n = 21
+    x = np.linspace(-50.0, 50.0, n)
+    bb = np.full(n, b)
+    area = np.full(n, sigma * 2 * b * t)
+    bb[[0, -1]] = 0.0
+    area[[0, -1]] = 0.0
+    hull = _hull_from_lewis_sections("prism", x, bb, np.full(n, t), area, -50.0, 100.0, t, 2 * b)
+    model = strip_model(hull, 25.0)
+    kb = np.array([0.1, 0.3, 0.6, 1.0, 1.5])
+    omega = np.sqrt(G * kb / b)
+    sol = solve_motions(model, 0.0, np.pi / 2, omega)
+    i = n // 2
+    x_exc = np.abs(sol.f_froude_krylov[i] + sol.f_diffraction[i])
+    haskind = np.sqrt(model.rho * G**2 * sol.b33[i] / omega)
+    np.testing.assert_allclose(x_exc, haskind, rtol=0.02)

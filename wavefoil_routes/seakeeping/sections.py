@@ -48,6 +48,8 @@ __all__ = [
     "lewis_sigma_limits",
     "lewis_contour",
     "heave_added_mass_damping",
+    "heave_radiation",
+    "HeaveRadiation",
     "far_field_amplitude",
 ]
 
@@ -212,11 +214,12 @@ def _collocation(form: LewisForm, n_points: int) -> _Collocation:
 
 def _solve_heave(
     form: LewisForm, omega: NDArray[np.float64], n_multipoles: int, n_points: int, g: float
-) -> tuple[NDArray[np.complex128], NDArray[np.complex128]]:
-    """Heave radiation of unit upward velocity: complex force per unit length and source strength.
+) -> tuple[NDArray[np.complex128], NDArray[np.complex128], NDArray[np.complex128], _Collocation]:
+    """Heave radiation of unit upward velocity.
 
-    Returns arrays of shape ``(S, W)``: the upward hydrodynamic force ``F = -(i omega a + b)``
-    divided by the density, and the complex source strength ``c_s``.
+    Returns the upward hydrodynamic force per unit length divided by the density,
+    ``F = -(i omega a + b) / rho``, and the complex source strength ``c_s`` (both ``(S, W)``),
+    the potential on the collocation points ``(S, W, P)`` and the collocation geometry.
     """
     col = _collocation(form, n_points)
     s, p = col.w.shape
@@ -272,7 +275,69 @@ def _solve_heave(
     ny = np.imag(col.normal)[:, None, :]
     # upward force per unit length / rho: int p n_yd dl over both halves, p = -rho i omega phi
     force = -1j * omega[None, :] * 2.0 * np.sum(phi * ny * col.dl[:, None, :], axis=-1)
-    return force, coef[..., 0]
+    return force, coef[..., 0], phi, col
+
+
+@dataclass(frozen=True)
+class HeaveRadiation:
+    """Heave radiation of Lewis sections: coefficients and the potential on the half contour.
+
+    ``potential`` is the velocity potential of unit upward heave velocity at the collocation
+    points ``(xh, yd)`` of the half contour (``xh >= 0``), whose outward (into the fluid) unit
+    normal is ``(n_xh, n_yd)`` and arc-length weight ``dl``. Sections with ``M = 0`` are zero.
+    """
+
+    a33: NDArray[np.float64]  #: (S, W) [kg/m]
+    b33: NDArray[np.float64]  #: (S, W) [N s/m^2]
+    potential: NDArray[np.complex128]  #: (S, W, P) [m^2/s per m/s]
+    xh: NDArray[np.float64]  #: (S, P) [m]
+    yd: NDArray[np.float64]  #: (S, P) [m]
+    n_xh: NDArray[np.float64]  #: (S, P) [-]
+    n_yd: NDArray[np.float64]  #: (S, P) [-]
+    dl: NDArray[np.float64]  #: (S, P) [m]
+
+
+def heave_radiation(
+    form: LewisForm,
+    omega_rad_s: ArrayLike,
+    rho: float = 1025.0,
+    g: float = G,
+    n_multipoles: int = 10,
+    n_points: int = 40,
+) -> HeaveRadiation:
+    """Heave radiation of Lewis forms: a33, b33 and the contour potential (see
+    :func:`heave_added_mass_damping` for the parameters)."""
+    omega = np.atleast_1d(np.asarray(omega_rad_s, dtype=float))
+    scale = np.atleast_1d(form.scale_m)
+    ns, nw = scale.size, omega.size
+    out = {
+        "a33": np.zeros((ns, nw)),
+        "b33": np.zeros((ns, nw)),
+        "potential": np.zeros((ns, nw, n_points), dtype=complex),
+        "xh": np.zeros((ns, n_points)),
+        "yd": np.zeros((ns, n_points)),
+        "n_xh": np.zeros((ns, n_points)),
+        "n_yd": np.zeros((ns, n_points)),
+        "dl": np.zeros((ns, n_points)),
+    }
+    live = scale > 0
+    if np.any(live):
+        sub = LewisForm(
+            scale_m=scale[live],
+            a1=np.atleast_1d(form.a1)[live],
+            a3=np.atleast_1d(form.a3)[live],
+            sigma=np.atleast_1d(form.sigma)[live],
+        )
+        force, _, phi, col = _solve_heave(sub, omega, n_multipoles, n_points, g)
+        out["a33"][live] = -rho * np.imag(force) / omega[None, :]
+        out["b33"][live] = -rho * np.real(force)
+        out["potential"][live] = phi
+        out["xh"][live] = np.real(col.w)
+        out["yd"][live] = np.imag(col.w)
+        out["n_xh"][live] = np.real(col.normal)
+        out["n_yd"][live] = np.imag(col.normal)
+        out["dl"][live] = col.dl
+    return HeaveRadiation(**out)
 
 
 def heave_added_mass_damping(
@@ -311,23 +376,8 @@ def heave_added_mass_damping(
     The radiation force on a section heaving with upward velocity ``V exp(i omega t)`` is
     ``-(i omega a33 + b33) V``.
     """
-    omega = np.atleast_1d(np.asarray(omega_rad_s, dtype=float))
-    scale = np.atleast_1d(form.scale_m)
-    live = scale > 0
-    a33 = np.zeros((scale.size, omega.size))
-    b33 = np.zeros_like(a33)
-    if not np.any(live):
-        return a33, b33
-    sub = LewisForm(
-        scale_m=scale[live],
-        a1=np.atleast_1d(form.a1)[live],
-        a3=np.atleast_1d(form.a3)[live],
-        sigma=np.atleast_1d(form.sigma)[live],
-    )
-    force, _ = _solve_heave(sub, omega, n_multipoles, n_points, g)
-    a33[live] = -rho * np.imag(force) / omega[None, :]
-    b33[live] = -rho * np.real(force)
-    return a33, b33
+    rad = heave_radiation(form, omega_rad_s, rho, g, n_multipoles, n_points)
+    return rad.a33, rad.b33
 
 
 def far_field_amplitude(
@@ -345,5 +395,5 @@ def far_field_amplitude(
     force integration.
     """
     omega = np.atleast_1d(np.asarray(omega_rad_s, dtype=float))
-    _, cs = _solve_heave(form, omega, n_multipoles, n_points, g)
+    _, cs, _, _ = _solve_heave(form, omega, n_multipoles, n_points, g)
     return 2.0 * np.pi * omega[None, :] * np.abs(cs) / g

@@ -24,14 +24,15 @@ with ``a(x), b(x)`` the 2-D heave added mass and damping of the Lewis section at
 
 Exciting force: sectional Froude-Krylov force from the incident pressure integrated exactly over
 the Lewis contour, ``f_FK = rho g exp(-i k x cos b) int exp(-k d) cos(k y sin b) n dl``, plus the
-STF diffraction force ``h = (i omega_e a + b) w``, with
-``w = i omega exp(-i k x cos b) f_FK/(rho g 2b)``
-the incident vertical velocity reduced to the section's equivalent depth (the depth that gives
-the same Froude-Krylov force); ``F3 = int (f_FK + h)``,
+STF diffraction force from the section's heave radiation potential by Green's theorem,
+``h = -rho i omega_e int psi d(phi_I)/dn dl`` over the Lewis contour (no equivalent-depth
+approximation; exact in 2-D at zero speed, as the Haskind check in the tests shows);
+``F3 = int (f_FK + h)``,
 ``F5 = -int x (f_FK + h) - U/(i omega_e) int h - int z dp/dx dV``; the last term is the pitch
 moment of the longitudinal Froude-Krylov force (section-centroid approximation), which keeps the
-long-wave limit (pitch = wave slope) exact with ``C55 = rho g V GM_L``. The lateral part of the
-STF diffraction integral (``n2 sin beta``) is neglected.
+long-wave limit (pitch = wave slope) exact with ``C55 = rho g V GM_L``.
+The relative vertical velocity kept for the added resistance uses the incident vertical velocity
+at the section's equivalent depth (the depth that gives the same Froude-Krylov force).
 
 Negative encounter frequencies (following seas faster than the waves' phase... in the ship
 frame): the problem is solved at ``|omega_e|`` with the complex-conjugate incident wave and the
@@ -54,7 +55,7 @@ from ..errors import UserInputError
 from ..foil.geometry import FoilSections, foil_sections
 from ..ship.hull import Hull, hull_from_config, hydrostatics
 from .foil_lift import foil_terms
-from .sections import heave_added_mass_damping, lewis_contour
+from .sections import HeaveRadiation, heave_radiation, lewis_contour
 
 __all__ = [
     "StripModel",
@@ -89,14 +90,18 @@ class StripModel:
     fk_xh: NDArray[np.float64]  #: (S, P) contour points for the FK integral [m]
     fk_yd: NDArray[np.float64]  #: (S, P) depths [m]
     fk_nydl: NDArray[np.float64]  #: (S, P) vertical normal x arc length [m]
+    radiation: HeaveRadiation | None = None  #: contour potentials for the diffraction force
     foils: FoilSections | None = None
 
-    def coefficients(self, omega_abs: NDArray[np.float64]) -> tuple[NDArray, NDArray]:
-        """Sectional a33, b33 at ``omega_abs`` (any shape ``P``), shape ``(S,) + P``."""
+    def _weights(self, omega_abs: NDArray[np.float64]) -> tuple[NDArray, NDArray]:
         lw = np.log(self.omega_table)
         x = np.log(np.clip(omega_abs, self.omega_table[0], self.omega_table[-1]))
         idx = np.clip(np.searchsorted(lw, x) - 1, 0, lw.size - 2)
-        f = (x - lw[idx]) / (lw[idx + 1] - lw[idx])
+        return idx, (x - lw[idx]) / (lw[idx + 1] - lw[idx])
+
+    def coefficients(self, omega_abs: NDArray[np.float64]) -> tuple[NDArray, NDArray]:
+        """Sectional a33, b33 at ``omega_abs`` (any shape ``P``), shape ``(S,) + P``."""
+        idx, f = self._weights(omega_abs)
         a = self.a33_table[:, idx] * (1 - f) + self.a33_table[:, idx + 1] * f
         b = self.b33_table[:, idx] * (1 - f) + self.b33_table[:, idx + 1] * f
         return a, b
@@ -136,7 +141,8 @@ def strip_model(
     lref = hull.lwl_m
     om = np.sqrt(g / lref) * np.geomspace(*_NONDIM_OMEGA_RANGE, _N_OMEGA_TABLE)
     form = hull.lewis
-    a33, b33 = heave_added_mass_damping(form, om, rho=rho, g=g)
+    rad = heave_radiation(form, om, rho=rho, g=g)
+    a33, b33 = rad.a33, rad.b33
     # Gauss-Legendre points on the half contour for the Froude-Krylov integral
     gl, gw = np.polynomial.legendre.leggauss(_N_THETA_FK)
     th = 0.25 * np.pi * (gl + 1.0)
@@ -168,6 +174,7 @@ def strip_model(
         fk_xh=xh,
         fk_yd=yd,
         fk_nydl=nydl,
+        radiation=rad,
         foils=foils,
     )
 
@@ -186,6 +193,45 @@ class MotionSolution:
     a33: NDArray[np.float64]  #: (S,) + P [kg/m]
     b33: NDArray[np.float64]  #: (S,) + P [N s/m^2]
     v_rel: NDArray[np.complex128]  #: (S,) + P relative vertical velocity section - water [m/s/m]
+    f_froude_krylov: NDArray[np.complex128]  #: (S,) + P sectional FK heave force [N/m/m]
+    f_diffraction: NDArray[np.complex128]  #: (S,) + P sectional diffraction heave force [N/m/m]
+
+
+def _diffraction(
+    model: StripModel,
+    we: NDArray,
+    w0: NDArray,
+    k: NDArray,
+    beta: NDArray,
+    sgn: NDArray,
+    phase: NDArray,
+) -> NDArray[np.complex128]:
+    """STF sectional diffraction force per unit wave amplitude, ``(S,) + P``. [N/m/m]
+
+    By Green's theorem with the heave radiation potential ``psi`` (unit velocity, at
+    ``omega_e``): ``h = -rho i omega_e int psi d(phi_I)/dn dl``, i.e. over both halves of the
+    symmetric section
+    ``h = -2 rho s omega_e omega exp(-i s k x cos b)
+    int_half psi exp(-k d) [sin(k y sin b) sin b n_y + cos(k y sin b) n_d] dl``
+    (``s`` the sign of the true encounter frequency, see the module notes).
+    """
+    rad = model.radiation
+    idx, f = model._weights(we)
+    ex = (slice(None),) + (None,) * we.ndim
+    kk = k[None]
+    ksb = (k * np.sin(beta))[None]
+    sb = np.sin(beta)[None]
+    acc = np.zeros(phase.shape, dtype=complex)
+    for j in range(rad.xh.shape[1]):
+        psi = rad.potential[:, idx, j] * (1 - f) + rad.potential[:, idx + 1, j] * f
+        arg = ksb * rad.xh[ex + (j,)]
+        acc += (
+            psi
+            * np.exp(-kk * rad.yd[ex + (j,)])
+            * (np.sin(arg) * sb * rad.n_xh[ex + (j,)] + np.cos(arg) * rad.n_yd[ex + (j,)])
+            * rad.dl[ex + (j,)]
+        )
+    return -2.0 * model.rho * sgn[None] * we[None] * w0[None] * phase * acc
 
 
 def solve_motions(
@@ -265,7 +311,7 @@ def solve_motions(
     b2 = 2.0 * hull.half_breadth_m.reshape(wt.shape)
     reduce = np.where(b2 > 0, fk_int / np.where(b2 > 0, b2, 1.0), 0.0)
     w_orb = 1j * sgn[None] * w0[None] * phase * reduce  # incident vertical velocity at T*
-    h = (1j * we[None] * a + b) * w_orb
+    h = _diffraction(model, we, w0, k, beta, sgn, phase)
     f3 = np.sum(wt * (f_fk + h), axis=0)
     # moment of the longitudinal Froude-Krylov force, -int z dp/dx dV (keeps the long-wave pitch
     # limit exact with C55 = rho g V GM_L): section centroid approximation
@@ -315,6 +361,8 @@ def solve_motions(
         a33=a,
         b33=b,
         v_rel=v_rel,
+        f_froude_krylov=f_fk,
+        f_diffraction=h,
     )
 
 

@@ -91,7 +91,13 @@ def describe(
             f"{comp.kind} period: {_fmt(comp.time[0])} .. {_fmt(comp.time[-1])}, "
             f"{comp.time.size} steps of {step_h:g} h"
         )
-        lines.append(f"{comp.kind} missing fraction: {missing_fraction(comp):.3f}")
+        note = " (synthetic: nodes away from the routes are empty)" if hc.synthetic else ""
+        lines.append(f"{comp.kind} missing fraction: {missing_fraction(comp):.3f}{note}")
+        if step_h > 24:
+            lines.append(
+                f"note: {comp.kind} steps of {step_h:g} h look like daily/monthly means, which "
+                "are not sea states a voyage meets (use hourly or 6-hourly fields)"
+            )
     if hc.wave is None or hc.wind is None:
         lines.append("coverage: needs both wave and wind fields")
         return lines

@@ -244,6 +244,10 @@ def _detect_source(ds: xr.Dataset, path: Path) -> str:
     if "wavefoil_routes_synthetic" in ds.attrs:
         return "synthetic"
     best = max(scores.values())
+    if best == 0 and "d2fd" in names:
+        raise HindcastError(
+            f"{path}: ERA5 2-D wave spectra (d2fd) are not read; download swh, pp1d, mwd, u10, v10"
+        )
     if best == 0:
         shown = ", ".join(sorted(names)[:12])
         raise HindcastError(

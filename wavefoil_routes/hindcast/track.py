@@ -336,11 +336,13 @@ def preload(hindcast: Hindcast, lat_deg: np.ndarray, lon_deg: np.ndarray) -> Non
         if comp is None:
             continue
         cache = _cache(hindcast, comp)
-        # corners of every position (a box of radius >= one cell around it), and the radius
-        step = 0.0
-        if comp.lat.size > 1:
-            step = float(np.max(np.diff(comp.lat))) * 111_195.0
-        nodes = _nodes_within(comp, lat, lon, max(radius, 1.5 * step))
+        nodes = [_nodes_within(comp, lat, lon, radius)]  # the fallback's candidates
+        if comp.lat.size >= 2 and comp.lon.size >= 2:  # and the corners of every position
+            i, j = _cell_index(comp.lat, lat), _cell_index(comp.lon, lon)
+            for di in (0, 1):
+                for dj in (0, 1):
+                    nodes.append((i + di) * comp.lon.size + (j + dj))
+        nodes = np.unique(np.concatenate(nodes))
         if nodes.size:
             cache.ensure(nodes)
 

@@ -93,6 +93,11 @@ class StripModel:
     radiation: HeaveRadiation | None = None  #: contour potentials for the diffraction force
     foils: FoilSections | None = None
 
+    @functools.cached_property
+    def potential_by_point(self) -> NDArray[np.complex128]:
+        """Contour potentials as ``(P, S, W)``, contiguous per collocation point."""
+        return np.ascontiguousarray(np.moveaxis(self.radiation.potential, -1, 0))
+
     def _weights(self, omega_abs: NDArray[np.float64]) -> tuple[NDArray, NDArray]:
         lw = np.log(self.omega_table)
         x = np.log(np.clip(omega_abs, self.omega_table[0], self.omega_table[-1]))
@@ -221,9 +226,11 @@ def _diffraction(
     kk = k[None]
     ksb = (k * np.sin(beta))[None]
     sb = np.sin(beta)[None]
-    acc = np.zeros(phase.shape, dtype=complex)
+    acc = np.zeros((rad.xh.shape[0],) + we.shape, dtype=complex)
+    pot = model.potential_by_point
     for j in range(rad.xh.shape[1]):
-        psi = rad.potential[:, idx, j] * (1 - f) + rad.potential[:, idx + 1, j] * f
+        pj = pot[j]
+        psi = pj[:, idx] * (1 - f) + pj[:, idx + 1] * f
         arg = ksb * rad.xh[ex + (j,)]
         acc += (
             psi
@@ -260,6 +267,14 @@ def solve_motions(
     u, beta, w0 = np.broadcast_arrays(
         np.asarray(speed_m_s, float), np.asarray(heading_rad, float), np.asarray(omega_rad_s, float)
     )
+    # heading and frequency without the speed axis: the incident-wave factors do not depend on
+    # speed, so they are evaluated on this smaller (broadcastable) grid
+    beta_hw, w_hw = np.broadcast_arrays(
+        np.asarray(heading_rad, float), np.asarray(omega_rad_s, float)
+    )
+    pad = (1,) * (u.ndim - beta_hw.ndim)
+    beta_hw = beta_hw.reshape(pad + beta_hw.shape)
+    k_hw = (w_hw * w_hw / model.g).reshape(beta_hw.shape)
     if np.any(w0 <= 0):
         raise UserInputError("omega_rad_s must be > 0")
     if np.any(u < 0):
@@ -297,9 +312,9 @@ def solve_motions(
 
     # Froude-Krylov factor per section: int exp(-k d) cos(k xh sin b) n dl   (S,)+P
     ex = (slice(None),) + (None,) * u.ndim
-    kk = k[None]
-    ksb = (k * np.sin(beta))[None]
-    fk_int = np.zeros(a.shape)
+    kk = k_hw[None]
+    ksb = (k_hw * np.sin(beta_hw))[None]
+    fk_int = np.zeros((a.shape[0],) + k_hw.shape)
     for j in range(model.fk_xh.shape[1]):
         fk_int += (
             np.exp(-kk * model.fk_yd[ex + (j,)])
@@ -311,7 +326,7 @@ def solve_motions(
     b2 = 2.0 * hull.half_breadth_m.reshape(wt.shape)
     reduce = np.where(b2 > 0, fk_int / np.where(b2 > 0, b2, 1.0), 0.0)
     w_orb = 1j * sgn[None] * w0[None] * phase * reduce  # incident vertical velocity at T*
-    h = _diffraction(model, we, w0, k, beta, sgn, phase)
+    h = _diffraction(model, we, w0, k_hw, beta_hw, sgn, phase)
     f3 = np.sum(wt * (f_fk + h), axis=0)
     # moment of the longitudinal Froude-Krylov force, -int z dp/dx dV (keeps the long-wave pitch
     # limit exact with C55 = rho g V GM_L): section centroid approximation

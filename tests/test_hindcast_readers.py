@@ -249,3 +249,52 @@ def test_clear_errors(tmp_path):
     grib.write_bytes(b"GRIB")
     with pytest.raises(HindcastError, match=r"x\.grib"):
         open_hindcast([grib])
+
+
+def test_grib_through_cfgrib(tmp_path):
+    """A GRIB1 file written with ecCodes (ECMWF table 140 wave and table 128 wind parameters)
+    reads through cfgrib with the same conventions: values at a node are the values written,
+    latitude flipped, longitude 340..356 -> -20..-4, wind from (u, v)."""
+    pytest.importorskip("cfgrib")
+    eccodes = pytest.importorskip("eccodes")
+    lat, lon = np.arange(62.0, 56.9, -1.0), np.arange(340.0, 356.1, 2.0)
+    rng = np.random.default_rng(5)
+    params = {
+        "swh": (140, 229),
+        "pp1d": (140, 231),
+        "mwd": (140, 230),
+        "10u": (128, 165),
+        "10v": (128, 166),
+    }
+    values = {k: rng.uniform(1, 9, (4, lat.size, lon.size)) for k in params}
+    path = tmp_path / "era5.grib"
+    with open(path, "wb") as f:
+        for name, (table, number) in params.items():
+            for k in range(4):
+                h = eccodes.codes_grib_new_from_samples("regular_ll_sfc_grib1")
+                for key, val in {
+                    "centre": "ecmf", "table2Version": table, "indicatorOfParameter": number,
+                    "Ni": lon.size, "Nj": lat.size,
+                    "latitudeOfFirstGridPointInDegrees": lat[0],
+                    "latitudeOfLastGridPointInDegrees": lat[-1],
+                    "longitudeOfFirstGridPointInDegrees": lon[0],
+                    "longitudeOfLastGridPointInDegrees": lon[-1],
+                    "iDirectionIncrementInDegrees": 2.0, "jDirectionIncrementInDegrees": 1.0,
+                    "dataDate": 20100101, "dataTime": 600 * k,
+                }.items():  # fmt: skip
+                    eccodes.codes_set(h, key, val)
+                eccodes.codes_set_values(h, values[name][k].ravel())
+                eccodes.codes_write(h, f)
+                eccodes.codes_release(h)
+    hc = open_hindcast([path])
+    assert hc.source == "era5"
+    got = sample_along(hc, 59.0, -14.0, np.datetime64("2010-01-01T12:00"))
+    i, j = list(lat).index(59.0), list(lon).index(346.0)
+    u, v = values["10u"][2, i, j], values["10v"][2, i, j]
+    # GRIB packs to 16 bits over the field's range: a few 1e-4 absolute
+    assert got["hs"] == pytest.approx(values["swh"][2, i, j], abs=1e-3)
+    assert got["tp"] == pytest.approx(values["pp1d"][2, i, j], abs=1e-3)
+    assert got["wind_speed"] == pytest.approx(np.hypot(u, v), abs=2e-3)
+    assert got["wind_dir_from"] == pytest.approx(
+        np.mod(270 - np.degrees(np.arctan2(v, u)), 360), abs=0.05
+    )

@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import glob
 import os
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -228,7 +229,9 @@ def _open_datasets(path: Path) -> list[xr.Dataset]:
                 f"{path}: reading GRIB needs cfgrib: pip install 'wavefoil-routes[grib]'"
             ) from None
         try:
-            return list(cfgrib.open_datasets(str(path), backend_kwargs={"indexpath": ""}))
+            with warnings.catch_warnings():  # cfgrib's own xarray merge warnings
+                warnings.simplefilter("ignore", FutureWarning)
+                return list(cfgrib.open_datasets(str(path), backend_kwargs={"indexpath": ""}))
         except Exception as exc:  # cfgrib raises many types
             raise HindcastError(f"{path}: not a readable GRIB file ({exc})") from None
     try:
@@ -258,11 +261,11 @@ def _detect_source(ds: xr.Dataset, path: Path) -> str:
     if "cmems" in candidates and "VHM0" in names:
         return "cmems"
     if "era5" in candidates:
-        if "valid_time" in ds.variables:
-            return "era5-cds"
         text = " ".join(str(v) for v in ds.attrs.values()).lower()
         if "interim" in text or "class=ei" in text:
             return "era-interim"
+        if "valid_time" in ds.variables and "GRIB_edition" not in ds.attrs:
+            return "era5-cds"
         return "era5"
     return candidates[0]
 

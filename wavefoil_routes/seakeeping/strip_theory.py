@@ -34,9 +34,14 @@ long-wave limit (pitch = wave slope) exact with ``C55 = rho g V GM_L``.
 The relative vertical velocity kept for the added resistance uses the incident vertical velocity
 at the section's equivalent depth (the depth that gives the same Froude-Krylov force).
 
-Negative encounter frequencies (following seas faster than the waves' phase... in the ship
-frame): the problem is solved at ``|omega_e|`` with the complex-conjugate incident wave and the
-response is conjugated back, which is the same real motion.
+Negative encounter frequencies (following seas, ``U cos beta`` above the waves' phase speed, so
+the ship overtakes the waves): the problem is solved at ``|omega_e|`` with the complex-conjugate
+incident wave and the response is conjugated back, which is the same real motion. ``|omega_e|``
+is floored at ``0.02 sqrt(g/L)`` where the 2-D coefficients are singular.
+
+Vertical motion of a ship point ``(x, y)``: ``eta3 - x eta5`` (no roll, so ``y`` does not enter);
+velocity ``i omega_e (eta3 - x eta5)``. Relative to the water, a pitched hull at speed adds the
+apparent upward velocity ``U eta5`` (inflow angle).
 """
 
 from __future__ import annotations

@@ -72,11 +72,13 @@ def write_hindcast(
     return path
 
 
-def constant_tables(r_hs2=0.0, rf_hs2=0.0, thrust=0.0, emerged=0.0) -> PerformanceTables:
+def constant_tables(r_hs2=0.0, rf_hs2=0.0, thrust=0.0, emerged=0.0, head_only=False):
     """Real PerformanceTables with constant values on a coarse grid (0-8 m, 3-22 s, 0-18 kn).
 
     ``r_hs2``/``rf_hs2`` are the added resistance per Hs^2 without/with foils [N/m^2], ``thrust``
-    the foil thrust [N] (both thrust models), ``emerged`` the emerged time fraction [-].
+    the foil thrust [N] (both thrust models), ``emerged`` the emerged time fraction [-]. With
+    ``head_only`` the added resistances are those values in head seas (180 deg) and 0 in
+    following seas (0 deg), linear in between.
     """
     hs, tp = np.array([0.0, 8.0]), np.array([3.0, 22.0])
     hd, spd = np.array([0.0, 180.0]), np.array([0.0, 18.0])
@@ -97,6 +99,10 @@ def constant_tables(r_hs2=0.0, rf_hs2=0.0, thrust=0.0, emerged=0.0) -> Performan
             "speed_kn": spd,
         },
     )
+    if head_only:
+        w = xr.DataArray(hd / 180.0, dims="heading_deg", coords={"heading_deg": hd})
+        for k in ("added_resistance_per_hs2", "added_resistance_foils_per_hs2"):
+            ds[k] = (ds[k] * w).transpose(*d4[1:])
     return PerformanceTables(ds, "constant test tables")
 
 
@@ -317,3 +323,27 @@ def test_zero_thrust_and_both_thrust_models(tmp_path):
         .nunique()
         == 1
     )
+
+
+def test_wave_direction_convention_end_to_end(tmp_path):
+    """Route B forward sails north-north-east (course ~ 25 deg). Waves from the north are nearly
+    head seas, waves from the south nearly following: with added resistance only in head seas,
+    the first case is slower (conventions: beta = 180 for waves coming from dead ahead), and
+    each speed matches the hand solution at the route's mean heading."""
+    tabs = constant_tables(8000.0, 8000.0, 0.0, head_only=True)
+    speeds = {}
+    for name, wave_from in (("north", 0.0), ("south", 180.0)):
+        hc = write_hindcast(tmp_path / f"{name}.nc", hs=3.0, tp=9.0, wave_from=wave_from)
+        path = write_study(tmp_path, hc, routes=(("B", ["forward"]),), n_voyages=2)
+        speeds[name] = run_study(load_study(path), tables=tabs).voyages["mean_speed_kn"].mean()
+    route = Route.from_config(load_routes(ROUTES_YAML).routes["B"])
+    course = np.degrees(route.position(np.linspace(0, route.length_m, 50))[2])
+    beta_north = np.abs((course - 180.0 + 180.0) % 360.0 - 180.0)  # waves travel to 180 deg
+    v_head = _speed(2150e3, extra_n=8000.0 * 9.0 * np.mean(beta_north) / 180.0)
+    beta_south = np.abs((course + 180.0) % 360.0 - 180.0)  # waves travel to 0 deg
+    v_follow = _speed(2150e3, extra_n=8000.0 * 9.0 * np.mean(beta_south) / 180.0)
+    assert np.mean(beta_north) > 150 and np.mean(beta_south) < 30
+    assert speeds["north"] < speeds["south"]
+    # The course turns along the geodesic; the mean heading gives the speed to ~0.05 kn.
+    assert speeds["north"] == pytest.approx(v_head / KNOT, abs=0.05)
+    assert speeds["south"] == pytest.approx(v_follow / KNOT, abs=0.05)

@@ -1,0 +1,1399 @@
+"""Regenerate the validation report ``docs/validation.md`` and its figures from scratch.
+
+``make report`` runs this script. It sets the results of wavefoil-routes beside those of the
+route study it implements (Boeckmann, Steen & Myrhaug, "Fuel savings for a general cargo ship
+employing retractable bow foils"; the published numbers are in ``docs/paper_values.yaml``):
+
+* calm-water brake power at 10-16 kn and the generated hull against Table 1;
+* Fig. 7 (heave and pitch RAOs with and without foils), Fig. 8 (added resistance in waves);
+* Figs. 10-13 (angle of attack and chordwise force of the innermost port section, Hs 4.5 m,
+  Tp 9.1 s, head seas, 0/3/6/9 kn, quasi-static against Leishman-Beddoes);
+* Figs. 14-16 (foil thrust and brake power against speed), from the performance tables;
+* the route study through the study API (both routes, both directions, four brake powers,
+  model 2, model 1 and the zero-thrust variant): Tables 4-8, Figs. 17-20 (histograms) and
+  Fig. 21 (convergence);
+* measured diagnostics of every difference (hull, hindcast sample, heading mix, model
+  constants), and what the tool adds beyond the paper.
+
+Only public package APIs are used, plus two private helpers of ``wavefoil_routes.tables.build``
+(``_geometry``, ``_foil_spec``) so that the section time series of Figs. 10-13 are made with
+exactly the foil geometry and model options of the table build.
+
+Usage::
+
+    python docs/make_report.py [--n-voyages N] [--jobs N] [--out-dir docs]
+                               [--tables FILE.nc] [--reuse-results DIR] [--keep-results DIR]
+
+``--tables`` and ``--reuse-results`` are for development (other tables than the shipped ones;
+reuse a study output folder instead of running the study); the report says when they were used.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Callable, Sequence
+from datetime import datetime, timezone
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+DOCS = ROOT / "docs"
+PAPER_VALUES = DOCS / "paper_values.yaml"
+SHIP_FILE = ROOT / "configs" / "ship" / "general_cargo.yaml"
+STUDY_FILE = ROOT / "configs" / "study_paper.yaml"
+FIG_PREFIX = "validation_"
+DPI = 100
+
+#: Row keys of the paper's Tables 4-8, in the paper's order.
+ROUTE_KEYS = ["A forward", "A reverse", "B forward", "B reverse"]
+MODEL_2 = "leishman-beddoes"
+MODEL_1 = "quasi-static"
+
+
+# ============================================================================================
+# Small pure helpers (tested in tests/test_report.py)
+# ============================================================================================
+
+
+def load_paper_values(path: Path | str = PAPER_VALUES) -> dict[str, Any]:
+    """Read and check the paper-values file (Tables 4-8 and calm-water powers).
+
+    Raises
+    ------
+    ValueError
+        When a table has missing rows or a row has not one value per brake power.
+    """
+    data = yaml.safe_load(Path(path).read_text())
+    powers = [float(p) for p in data["brake_power_kw"]]
+    for name, table in data["tables"].items():
+        rows = table["values"]
+        if sorted(rows) != sorted(ROUTE_KEYS):
+            raise ValueError(f"{path}: {name} rows {sorted(rows)} != {ROUTE_KEYS}")
+        for key, vals in rows.items():
+            if len(vals) != len(powers):
+                raise ValueError(f"{path}: {name} {key} has {len(vals)} values, not {len(powers)}")
+    cw = data["calm_water"]
+    if len(cw["speed_kn"]) != len(cw["brake_power_kw"]):
+        raise ValueError(f"{path}: calm_water speed and power lists differ in length")
+    return data
+
+
+def fmt(x: float | None, nd: int = 1) -> str:
+    """A number for a markdown table: fixed decimals, '-' for None or NaN."""
+    if x is None:
+        return "-"
+    try:
+        xf = float(x)
+    except (TypeError, ValueError):
+        return str(x)
+    if not math.isfinite(xf):
+        return "-"
+    return f"{xf:.{nd}f}"
+
+
+def markdown_table(header: Sequence[str], rows: Sequence[Sequence[Any]], align: str = "") -> str:
+    """A GitHub markdown table. ``align`` has one letter per column (l, r, c); default l then r."""
+    n = len(header)
+    for r in rows:
+        if len(r) != n:
+            raise ValueError(f"row {list(r)} has {len(r)} cells, header has {n}")
+    align = align or ("l" + "r" * (n - 1))
+    if len(align) != n:
+        raise ValueError(f"align '{align}' does not have {n} letters")
+    marks = {"l": ":--", "r": "--:", "c": ":-:"}
+    lines = [
+        "| " + " | ".join(str(h) for h in header) + " |",
+        "|" + "|".join(marks[a] for a in align) + "|",
+    ]
+    lines += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
+    return "\n".join(lines)
+
+
+def side_by_side(
+    ours: dict[str, Sequence[float]],
+    paper: dict[str, Sequence[float]],
+    powers: Sequence[float],
+    nd: int = 1,
+    names: dict[str, str] | None = None,
+    extra: dict[str, Sequence[str]] | None = None,
+) -> str:
+    """Markdown table: one row per route key, for every power an 'ours' and a 'paper' column.
+
+    Parameters
+    ----------
+    ours, paper
+        Values per row key (``"A forward"``...), one per power; a missing key gives '-'.
+    powers
+        Column powers. [kW]
+    nd
+        Decimals of our values (the paper's are printed as given).
+    names
+        Row labels per key (default the key).
+    extra
+        Optional per-key strings appended under our value, one per power (e.g. a 95 % interval).
+    """
+    header = ["route direction"]
+    for p in powers:
+        header += [f"{p:g} kW ours", f"{p:g} kW paper"]
+    rows = []
+    for key in ROUTE_KEYS:
+        if key not in ours and key not in paper:
+            continue
+        label = (names or {}).get(key, key)
+        row: list[str] = [label]
+        for j, _ in enumerate(powers):
+            o = ours.get(key)
+            cell = fmt(o[j], nd) if o is not None else "-"
+            if extra and key in extra:
+                cell += f" {extra[key][j]}"
+            pv = paper.get(key)
+            row += [cell, f"{pv[j]:g}" if pv is not None else "-"]
+        rows.append(row)
+    return markdown_table(header, rows)
+
+
+def is_strictly_decreasing(values: Sequence[float]) -> bool:
+    """True when every value is below the one before it (NaN anywhere gives False)."""
+    v = np.asarray(values, dtype=float)
+    return bool(v.size >= 2 and np.all(np.isfinite(v)) and np.all(np.diff(v) < 0))
+
+
+def percent_diff(ours: float, ref: float) -> float:
+    """100 (ours - ref) / ref; NaN when ref is 0."""
+    return float("nan") if ref == 0 else 100.0 * (ours - ref) / ref
+
+
+def route_key(route: str, direction: str) -> str:
+    """Row key of the paper's tables for a route and direction (``"A forward"``)."""
+    return f"{route} {direction}"
+
+
+def pivot_cells(
+    summary: pd.DataFrame,
+    column: str,
+    powers: Sequence[float],
+    thrust_model: str = MODEL_2,
+    zero_thrust: bool = False,
+) -> dict[str, list[float]]:
+    """Per route key, the summary ``column`` at each power for one foil variant (NaN if absent)."""
+    s = summary[(summary["thrust_model"] == thrust_model) & (summary["zero_thrust"] == zero_thrust)]
+    out: dict[str, list[float]] = {}
+    for (route, direction), g in s.groupby(["route", "direction"], sort=True):
+        by_p = dict(zip(g["brake_power_kw"].astype(float), g[column].astype(float), strict=True))
+        out[route_key(route, direction)] = [by_p.get(float(p), float("nan")) for p in powers]
+    return out
+
+
+# ============================================================================================
+# Report plumbing
+# ============================================================================================
+
+
+class Report:
+    """Collects markdown sections and figure files."""
+
+    def __init__(self, out_dir: Path) -> None:
+        self.out_dir = out_dir
+        self.fig_dir = out_dir / "figures"
+        self.fig_dir.mkdir(parents=True, exist_ok=True)
+        self.parts: list[str] = []
+        self.figures: list[Path] = []
+        self.timings: dict[str, float] = {}
+
+    def add(self, text: str) -> None:
+        self.parts.append(text.rstrip() + "\n")
+
+    def figure(self, fig, name: str, caption: str) -> None:
+        from wavefoil_routes.plots import save_png
+
+        path = self.fig_dir / f"{FIG_PREFIX}{name}.png"
+        save_png(fig, path, dpi=DPI)
+        self.figures.append(path)
+        self.add(f"![{caption}](figures/{path.name})\n\n*{caption}*\n")
+
+    def write(self) -> Path:
+        path = self.out_dir / "validation.md"
+        text = "\n".join(self.parts)
+        fd, tmp = tempfile.mkstemp(prefix=".validation.", suffix=".md.tmp", dir=self.out_dir)
+        with os.fdopen(fd, "w") as f:
+            f.write(text)
+        os.replace(tmp, path)
+        return path
+
+
+def timed(report: Report, name: str, fn: Callable[[], Any]) -> Any:
+    t0 = time.perf_counter()
+    print(f"[report] {name} ...", file=sys.stderr, flush=True)
+    out = fn()
+    report.timings[name] = time.perf_counter() - t0
+    print(f"[report] {name}: {report.timings[name]:.1f} s", file=sys.stderr, flush=True)
+    return out
+
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _git_commit() -> str:
+    try:
+        out = subprocess.run(
+            ["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True, text=True
+        )
+        return out.stdout.strip() or "unknown"
+    except OSError:
+        return "unknown"
+
+
+# ============================================================================================
+# Section 1: calm water and the hull
+# ============================================================================================
+
+
+def section_calm_water(rep: Report, ship, paper: dict) -> dict:
+    from wavefoil_routes.constants import KNOT
+    from wavefoil_routes.ship.hull import hull_from_config, hydrostatics
+    from wavefoil_routes.ship.resistance import brake_power, calm_water_resistance
+
+    cw = paper["calm_water"]
+    v_kn = np.asarray(cw["speed_kn"], float)
+    v = v_kn * KNOT
+    rt = calm_water_resistance(ship, v)
+    pb = brake_power(rt, v, ship.propulsion.eta_d, ship.propulsion.eta_s) / 1e3
+    rows = []
+    for vk, r, p, pp in zip(v_kn, rt, pb, cw["brake_power_kw"], strict=True):
+        rows.append([f"{vk:g}", fmt(r / 1e3, 1), fmt(p, 0), f"{pp:g}", fmt(percent_diff(p, pp), 1)])
+    rep.add("## 1. Calm water and hull\n")
+    rep.add(
+        "Calm-water brake power of the ship without foils, `P_B = R_T V / (eta_D eta_S)` with "
+        f"eta_D = {ship.propulsion.eta_d}, eta_S = {ship.propulsion.eta_s} (Hollenbach 1998, "
+        f"variant `{ship.resistance.hollenbach_curve}` curve, "
+        f"CB `{ship.resistance.hollenbach_cb}`, "
+        f"correlation allowance {ship.resistance.correlation_allowance}; the choice is argued in "
+        "docs/calm_water.md). The study's constant brake powers are the paper's values, so the "
+        "ship without foils sails slightly slower in calm water than the paper's 10/12/14/16 kn "
+        "where our power is above the paper's.\n"
+    )
+    rep.add(
+        markdown_table(
+            ["speed [kn]", "R_T ours [kN]", "P_B ours [kW]", "P_B paper [kW]", "diff [%]"], rows
+        )
+    )
+    # calm-water speed at the paper's powers (what our ship without foils does at that power)
+    from wavefoil_routes.ship.resistance import speed_for_power
+
+    def res(vv):
+        return calm_water_resistance(ship, vv)
+
+    v_at_p = speed_for_power(
+        np.asarray(cw["brake_power_kw"], float) * 1e3,
+        res,
+        ship.propulsion.eta_d,
+        ship.propulsion.eta_s,
+        12.0,
+    )
+    rep.add(
+        "\nAt the paper's four powers our ship without foils makes "
+        + ", ".join(f"{x / KNOT:.2f}" for x in v_at_p)
+        + " kn in calm water and calm air (paper: 10, 12, 14, 16 kn).\n"
+    )
+
+    hull = hull_from_config(ship.hull, ship.name)
+    hs = hydrostatics(hull)
+    h = ship.hull
+    items = [
+        ("volume [m3]", hs["volume_m3"], h.displacement_m3),
+        ("wetted surface [m2]", hs["wetted_surface_m2"], h.wetted_surface_m2),
+        ("waterplane area [m2]", hs["waterplane_area_m2"], h.waterplane_area_m2),
+        ("CB [-]", hs["cb"], h.cb),
+        ("CP [-]", hs["cp"], h.cp),
+        ("CM [-]", hs["cm"], h.cm),
+        ("CWP [-]", hs["cwp"], h.cwp),
+    ]
+    rows = [
+        [n, fmt(o, 3 if o < 10 else 0), f"{p:g}", fmt(percent_diff(o, p), 1)] for n, o, p in items
+    ]
+    rep.add(
+        "\nThe lines of the case vessel are not public: our hull is generated from the main "
+        "particulars (ship/hull.py, Lewis sections). Its hydrostatics against Table 1:\n"
+    )
+    rep.add(markdown_table(["quantity", "generated hull", "Table 1", "diff [%]"], rows))
+    rep.add(
+        "\nThe wetted surface enters only the seakeeping model (the Hollenbach resistance uses "
+        "Table 1's value); the generated hull's sections decide the RAOs and the added "
+        "resistance below, where VERES used the real lines.\n"
+    )
+    return {
+        "pb_kw": pb.tolist(),
+        "v_at_paper_power_kn": (v_at_p / KNOT).tolist(),
+        "hydrostatics": hs,
+    }
+
+
+# ============================================================================================
+# Section 2: seakeeping (Figs. 7-8)
+# ============================================================================================
+
+
+def section_raos(rep: Report, ship, paper: dict) -> dict:
+    from wavefoil_routes.seakeeping.results import rao_table
+
+    plt = _plt()
+    omega = np.linspace(0.2, 1.6, 281)
+    speeds = np.array([0.0, 9.0, 18.0])
+    ds = rao_table(ship, speeds, np.array([180.0]), omega)
+    fig, axes = plt.subplots(1, 2, figsize=(9.5, 3.8))
+    rows = []
+    colours = ["C0", "C1", "C3"]
+    for c, v in zip(colours, speeds, strict=True):
+        row = [f"{v:g}"]
+        for ax, var in zip(axes, ("heave_amp", "pitch_amp"), strict=True):
+            bare = ds[f"{var}_bare"].sel(speed=v, heading=180.0).values
+            foil = ds[f"{var}_foils"].sel(speed=v, heading=180.0).values
+            ax.plot(omega, bare, "--", color=c, label=f"{v:g} kn without foils")
+            ax.plot(omega, foil, "-", color=c, label=f"{v:g} kn with foils")
+            band = omega >= 0.4  # above the long-wave limit (heave -> 1 as omega -> 0)
+            ib = int(np.flatnonzero(band)[np.argmax(bare[band])])
+            jf = int(np.flatnonzero(band)[np.argmax(foil[band])])
+            row += [
+                f"{bare[ib]:.3f} @ {omega[ib]:.2f}",
+                f"{foil[jf]:.3f} @ {omega[jf]:.2f}",
+                fmt(percent_diff(foil[jf], bare[ib]), 0),
+            ]
+        rows.append(row)
+    axes[0].set_ylabel("heave RAO [m/m]")
+    axes[1].set_ylabel("pitch RAO [deg/m]")
+    for ax in axes:
+        ax.set_xlabel("wave frequency [rad/s]")
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7)
+    fig.suptitle(
+        "Head seas: solid with foils, dashed without (cf. route study Fig. 7)", fontsize=10
+    )
+    fig.tight_layout()
+    rep.add("## 2. Seakeeping: RAOs and added resistance\n")
+    rep.add("### Fig. 7: heave and pitch RAOs, head seas, 0/9/18 kn\n")
+    rep.add(f"Paper: {paper['figures']['fig7']}\n")
+    rep.add(
+        "Ours (strip theory of seakeeping/strip_theory.py with the foils' linear lift, Theodorsen "
+        "C(k), Prandtl lift slope, as the paper's VERES set-up). Largest amplitude over "
+        "0.4-1.6 rad/s and the frequency [rad/s] where it occurs:\n"
+    )
+    rep.add(
+        markdown_table(
+            [
+                "speed [kn]",
+                "heave peak, no foils",
+                "heave peak, foils",
+                "heave change [%]",
+                "pitch peak [deg/m], no foils",
+                "pitch peak, foils",
+                "pitch change [%]",
+            ],
+            rows,
+        )  # fmt: skip
+    )
+    rep.figure(fig, "fig07_raos", "Heave and pitch RAOs with and without foils, head seas")
+    return {"rao_rows": rows}
+
+
+def _fig8_data(ship, hs_list, tp_grid, speeds_kn, tp_fixed=9.1, speed_fixed_kn=12.0):
+    """Irregular-sea added resistance per unit Hs^2 in head seas, exact Tp (no table)."""
+    from wavefoil_routes.config import TablesConfig
+    from wavefoil_routes.constants import KNOT
+    from wavefoil_routes.tables.build import (
+        hydro_grid,
+        hydro_omega_grid,
+        irregular_added_resistance,
+    )
+
+    settings = TablesConfig()
+    om = hydro_omega_grid(settings)
+    sp = np.unique(np.concatenate([np.asarray(speeds_kn, float), [speed_fixed_kn]])) * KNOT
+    grid = hydro_grid(ship, sp, np.array([np.pi]), om)
+    tp = np.unique(np.concatenate([np.asarray(tp_grid, float), [tp_fixed]]))
+    r0 = irregular_added_resistance(grid.qtf, om, grid.heading_rad, tp, np.array([np.pi]))
+    r1 = irregular_added_resistance(grid.qtf_foils, om, grid.heading_rad, tp, np.array([np.pi]))
+    return sp / KNOT, tp, r0[:, 0, :], r1[:, 0, :]  # (n_tp, n_speed) per Hs^2 [N/m2]
+
+
+def section_added_resistance(rep: Report, ship, paper: dict, tables) -> dict:
+    plt = _plt()
+    hs_list = [2.5, 3.5, 4.5]
+    tp_grid = np.arange(4.0, 18.01, 0.25)
+    speeds = np.arange(0.0, 18.01, 1.0)
+    spd, tp, r0, r1 = _fig8_data(ship, hs_list, tp_grid, speeds)
+    i12 = int(np.argmin(np.abs(spd - 12.0)))
+    j91 = int(np.argmin(np.abs(tp - 9.1)))
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.9))
+    for c, hs in zip(("C0", "C1", "C3"), hs_list, strict=True):
+        axes[0].plot(tp, r0[:, i12] * hs**2 / 1e3, "--", color=c, label=f"Hs {hs} m, no foils")
+        axes[0].plot(tp, r1[:, i12] * hs**2 / 1e3, "-", color=c, label=f"Hs {hs} m, foils")
+        axes[1].plot(spd, r0[j91] * hs**2 / 1e3, "--", color=c)
+        axes[1].plot(spd, r1[j91] * hs**2 / 1e3, "-", color=c)
+    axes[0].set_xlabel("Tp [s]")
+    axes[0].set_title("(a) 12 kn, head seas", fontsize=9)
+    axes[1].set_xlabel("speed [kn]")
+    axes[1].set_title("(b) Tp 9.1 s, head seas", fontsize=9)
+    for ax in axes:
+        ax.set_ylabel("added resistance in waves [kN]")
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7)
+    fig.tight_layout()
+    k_peak0 = int(np.argmax(r0[:, i12]))
+    k_peak1 = int(np.argmax(r1[:, i12]))
+    rep.add("### Fig. 8: added resistance in irregular head seas (Eq. 4, Pierson-Moskowitz)\n")
+    rep.add(f"Paper: {paper['figures']['fig8']}\n")
+    rep.add(
+        f"Ours: at 12 kn the added resistance peaks at Tp = {tp[k_peak0]:.2f} s without foils and "
+        f"{tp[k_peak1]:.2f} s with foils (paper: 9.1 s). Values at Tp 9.1 s, head seas [kN]:\n"
+    )
+    rows = []
+    for vk in (0, 3, 6, 9, 12, 15, 18):
+        i = int(np.argmin(np.abs(spd - vk)))
+        row = [f"{vk:g}"]
+        for hs in hs_list:
+            a, b = r0[j91, i] * hs**2 / 1e3, r1[j91, i] * hs**2 / 1e3
+            row += [fmt(a, 0), fmt(b, 0), fmt(percent_diff(b, a), 0)]
+        rows.append(row)
+    header = ["speed [kn]"]
+    for hs in hs_list:
+        header += [f"Hs {hs}: no foils", "foils", "change [%]"]
+    rep.add(markdown_table(header, rows))
+    # consistency with the performance tables (multilinear in Tp between 9 and 10 s)
+    if tables is not None:
+        from wavefoil_routes.constants import KNOT
+
+        lk = tables.lookup(4.5, 9.1, np.pi, 12.0 * KNOT)
+        direct = r0[j91, i12] * 4.5**2
+        rep.add(
+            f"\nCheck against the performance tables at Hs 4.5 m, Tp 9.1 s, 12 kn: table "
+            f"{lk['added_resistance_n'] / 1e3:.1f} kN (linear in Tp between the 1 s nodes) "
+            f"against {direct / 1e3:.1f} kN computed at Tp 9.1 s directly.\n"
+        )
+    rep.figure(
+        fig, "fig08_added_resistance", "Added resistance in head seas, with and without foils"
+    )
+    return {"tp_peak_12kn": float(tp[k_peak0])}
+
+
+# ============================================================================================
+# Section 3: foil forces (Figs. 10-16)
+# ============================================================================================
+
+
+def section_time_series(ship, hs_m: float, tp_s: float, speed_kn: float, heading_rad=np.pi):
+    """Angle of attack and chordwise force of every section for one sea state, both models.
+
+    Built as the table build does it (tables/thrust.py ``case_thrust``): the same seeded
+    realisation, RAOs with foils, time base, foil geometry and model options; but the histories
+    are kept. Returns a dict with ``t_s``, ``alpha_rad`` and ``fc_n`` per model for the innermost
+    port section, the mean total thrust of both foils per model [N], and the record length.
+    """
+    from wavefoil_routes.config import TablesConfig
+    from wavefoil_routes.constants import KNOT, RHO_WATER
+    from wavefoil_routes.foil import leishman_beddoes, quasi_static
+    from wavefoil_routes.foil.geometry import foil_sections
+    from wavefoil_routes.foil.kinematics import UnitSeriesGenerator, inflow, unit_coefficients
+    from wavefoil_routes.seastate.realisation import pm_components, sea_state_seed
+    from wavefoil_routes.tables.build import _foil_spec, _geometry, hydro_grid, hydro_omega_grid
+    from wavefoil_routes.tables.thrust import time_base
+
+    settings = TablesConfig()
+    u = speed_kn * KNOT
+    geom = _geometry(ship)
+    spec = _foil_spec(ship)
+    fs = foil_sections(ship)
+    inner_port = int(np.flatnonzero((fs.side == 1) & (fs.section == 0))[0])
+    grid = hydro_grid(ship, np.array([u]), np.array([heading_rad]), hydro_omega_grid(settings))
+    rao = grid.rao_function(u)
+    seed = sea_state_seed(settings.seed, tp_s, heading_rad, u)
+    comps = pm_components(
+        1.0, tp_s, [seed], settings.n_components, settings.omega_lo_frac,
+        settings.omega_hi_frac, settings.spreading_s,
+    )  # fmt: skip
+    omega, amp, phase = comps.omega[0], comps.amplitude[0], comps.phase[0]
+    beta = heading_rad + comps.dtheta[0]
+    h3, h5 = rao(omega, beta)
+    omega_e, coef = unit_coefficients(omega, amp, phase, beta, u, h3, h5, geom)
+    dt, n_steps = time_base(tp_s, heading_rad, u, float(geom.chord_m.min()), settings)
+    gen = UnitSeriesGenerator(omega_e, coef, dt, n_steps)
+    series = gen.chunk_at(0, n_steps)
+    alpha, uin, qrate, wet = inflow(series, np.array([hs_m]), u, geom, settings.emergence_depth_m)
+    chord = geom.chord_m
+    area = geom.width_m * chord
+    out: dict[str, Any] = {
+        "t_s": np.arange(n_steps) * dt,
+        "dt_s": dt,
+        "alpha_rad": alpha[:, inner_port],
+        "wet": wet[:, inner_port],
+        "fc_n": {},
+        "thrust_n": {},
+        "fc_mean_n": {},
+    }
+    kw = dict(section=spec.section, aspect_ratio=geom.aspect_ratio, submerged=wet,
+              reynolds_number=spec.reynolds_number)  # fmt: skip
+    for model in (MODEL_1, MODEL_2):
+        if model == MODEL_2:
+            co = leishman_beddoes(alpha, uin, dt, chord, pitch_rate_rad_s=qrate,
+                                  constants=spec.constants, **kw)  # fmt: skip
+        else:
+            co = quasi_static(alpha, uin, **kw)
+        fc = 0.5 * RHO_WATER * uin**2 * area[None, :] * co.cc  # [N] per section
+        out["fc_n"][model] = fc[:, inner_port]
+        out["fc_mean_n"][model] = float(fc[:, inner_port].mean())
+        out["thrust_n"][model] = float(np.sum(fc.mean(axis=0) * geom.weight))
+    return out
+
+
+def section_foil_forces(rep: Report, ship, paper: dict, tables) -> dict:
+    from wavefoil_routes.constants import KNOT
+
+    plt = _plt()
+    hs, tp = 4.5, 9.1
+    speeds = [0.0, 3.0, 6.0, 9.0]
+    fig, axes = plt.subplots(len(speeds), 2, figsize=(10, 2.2 * len(speeds)), sharex=True)
+    rows = []
+    window = 60.0
+    results = {}
+    for i, vk in enumerate(speeds):
+        r = section_time_series(ship, hs, tp, vk)
+        results[vk] = r
+        t = r["t_s"]
+        t0 = 0.3 * t[-1]
+        sel = (t >= t0) & (t < t0 + window)
+        a_deg = np.degrees(r["alpha_rad"])
+        a_plot = np.where(r["wet"], a_deg, np.nan)
+        axes[i, 0].plot(t[sel] - t0, a_plot[sel], color="k", lw=0.8)
+        axes[i, 0].axhspan(29, 49, color="C3", alpha=0.1)
+        axes[i, 0].axhspan(-49, -29, color="C3", alpha=0.1)
+        axes[i, 0].set_ylabel(f"{vk:g} kn\nalpha [deg]")
+        for m, c in ((MODEL_1, "C1"), (MODEL_2, "C0")):
+            axes[i, 1].plot(t[sel] - t0, r["fc_n"][m][sel] / 1e3, color=c, lw=0.8,
+                            label=m)  # fmt: skip
+        axes[i, 1].axhline(0, color="0.5", lw=0.6)
+        axes[i, 1].set_ylabel("F_C [kN]")
+        wet_a = np.abs(a_deg[r["wet"]])
+        tab = None
+        if tables is not None:
+            tab = {
+                m: float(tables.lookup(hs, tp, np.pi, vk * KNOT, m)["foil_thrust_n"]) / 1e3
+                for m in (MODEL_1, MODEL_2)
+            }
+        rows.append(
+            [
+                f"{vk:g}",
+                fmt(np.std(a_deg[r["wet"]]), 1),
+                fmt(np.max(wet_a) if wet_a.size else np.nan, 0),
+                fmt(100 * np.mean(wet_a > 20), 1),
+                fmt(100 * np.mean((wet_a > 29) & (wet_a < 49)), 1),
+                fmt(r["fc_mean_n"][MODEL_1] / 1e3, 2),
+                fmt(r["fc_mean_n"][MODEL_2] / 1e3, 2),
+                fmt(r["thrust_n"][MODEL_1] / 1e3, 1),
+                fmt(r["thrust_n"][MODEL_2] / 1e3, 1),
+                (fmt(tab[MODEL_1], 1) + " / " + fmt(tab[MODEL_2], 1)) if tab else "-",
+            ]
+        )
+    axes[0, 1].legend(fontsize=7, loc="upper right")
+    axes[-1, 0].set_xlabel("time [s] (a 60 s window of the record)")
+    axes[-1, 1].set_xlabel("time [s]")
+    for ax in axes.ravel():
+        ax.grid(alpha=0.3)
+    fig.suptitle(
+        "Innermost port section, Hs 4.5 m, Tp 9.1 s, head seas (cf. route study Figs. 10-13); "
+        "shaded: static CC < 0",
+        fontsize=9,
+    )
+    fig.tight_layout()
+    rep.add("## 3. Foil forces\n")
+    rep.add("### Figs. 10-13: angle of attack and chordwise force, innermost port section\n")
+    rep.add(f"Paper: {paper['figures']['fig10_13']}\n")
+    rec = results[speeds[0]]["t_s"][-1]
+    rep.add(
+        f"Ours: the table build's realisation of the sea state (same seed, {rec:.0f} s record), "
+        "the RAOs with foils, and both force models on the same angle-of-attack history. "
+        "Statistics over the wetted time of the whole record; F_C of the section and the mean "
+        "thrust of all eight sections (both foils), and the table's value at this sea state "
+        "(interpolated in Tp between 9 and 10 s) for comparison:\n"
+    )
+    rep.add(
+        markdown_table(
+            [
+                "speed [kn]",
+                "std alpha [deg]",
+                "max abs alpha [deg]",
+                "time abs alpha > 20 deg [%]",
+                "time in 29-49 deg [%]",
+                "mean F_C QS [kN]",
+                "mean F_C L-B [kN]",
+                "thrust QS [kN]",
+                "thrust L-B [kN]",
+                "table QS / L-B [kN]",
+            ],
+            rows,
+        )  # fmt: skip
+    )
+    rep.figure(fig, "fig10_13_section_forces",
+               "Angle of attack and chordwise force of the innermost port section")  # fmt: skip
+    return {"rows": rows}
+
+
+def section_thrust_power(rep: Report, ship, paper: dict, tables) -> dict:
+    from wavefoil_routes.tables.plots import performance_frame
+
+    plt = _plt()
+    hs_list = [2.5, 3.5, 4.5]
+    nodes = tables.ds["speed_kn"].values.astype(float)
+    fine = np.linspace(nodes[0], nodes[-1], 91)
+    models = [m for m in (MODEL_1, MODEL_2) if m in tables.thrust_models]
+    fig, axes = plt.subplots(2, 3, figsize=(12, 6.5), sharex=True)
+    styles = {MODEL_1: ("C1", "model 1 (quasi-static)"), MODEL_2: ("C0", "model 2 (L-B)")}
+    table_rows = []
+    for j, hs in enumerate(hs_list):
+        df = performance_frame(ship, tables, hs, 9.1, 180.0, fine, models)
+        dn = performance_frame(ship, tables, hs, 9.1, 180.0, nodes, models)
+        for m in models:
+            c, lab = styles[m]
+            d, e = df[df.thrust_model == m], dn[dn.thrust_model == m]
+            axes[0, j].plot(d.speed_kn, d.foil_thrust_kn, color=c, label=lab)
+            axes[0, j].plot(e.speed_kn, e.foil_thrust_kn, "o", color=c, ms=3)
+            axes[1, j].plot(d.speed_kn, d.brake_power_foils_kw, color=c, label=f"foils, {lab}")
+        d0 = df[df.thrust_model == models[0]]
+        axes[1, j].plot(d0.speed_kn, d0.brake_power_kw, "k--", label="without foils")
+        axes[0, j].axhline(0, color="0.6", lw=0.7)
+        axes[0, j].set_title(f"Hs {hs} m, Tp 9.1 s, head seas", fontsize=9)
+        axes[1, j].set_xlabel("speed [kn]")
+        for vk in nodes:
+            row = [f"{hs}", f"{vk:g}"]
+            sub = dn[dn.speed_kn == vk]
+            for m in models:
+                row.append(fmt(float(sub[sub.thrust_model == m].foil_thrust_kn.iloc[0]), 1))
+            row.append(fmt(float(sub.brake_power_kw.iloc[0]), 0))
+            for m in models:
+                row.append(fmt(float(sub[sub.thrust_model == m].brake_power_foils_kw.iloc[0]), 0))
+            table_rows.append(row)
+    axes[0, 0].set_ylabel("foil thrust [kN]")
+    axes[1, 0].set_ylabel("required brake power [kW]")
+    axes[0, 0].legend(fontsize=7)
+    axes[1, 0].legend(fontsize=7)
+    for ax in axes.ravel():
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    rep.add("### Figs. 14-16: foil thrust and required brake power against speed\n")
+    rep.add(f"Paper: {paper['figures']['fig14_16']}\n")
+    rep.add(
+        "Ours, from the performance tables (`tables.plots.performance_frame`; wind 0, "
+        "eta_Dw = eta_D; the curves are the tables' linear interpolation, dots are table nodes; "
+        "model 3, two-way coupling, is not implemented). At the table speeds:\n"
+    )
+    header = ["Hs [m]", "speed [kn]"] + [f"thrust {m} [kN]" for m in models]
+    header += ["P_B no foils [kW]"] + [f"P_B foils {m} [kW]" for m in models]
+    rep.add(markdown_table(header, table_rows))
+    rep.figure(fig, "fig14_16_thrust_power", "Foil thrust and brake power against speed, head seas")
+    return {}
+
+
+# ============================================================================================
+# Section 4: the route study (Tables 4-8, Figs. 17-21)
+# ============================================================================================
+
+
+def run_paper_study(n_voyages: int, jobs: int, tables, keep: Path | None):
+    """The paper study through the study API: model 2, model 1 and the zero-thrust variant.
+
+    Runs the whole study at once; if a cell fails with a ModelError, runs cell by cell and
+    returns the failures with their messages, so that the report can name them.
+    """
+    import wavefoil_routes as wr
+    from wavefoil_routes.errors import ModelError
+
+    study = wr.load_study(STUDY_FILE)
+    study = wr.override_study(
+        study, n_voyages=n_voyages, thrust_models=[MODEL_2, MODEL_1], zero_thrust_variant=True
+    )
+    failures: list[tuple[str, str]] = []
+    try:
+        res = wr.run_study(study, n_jobs=jobs, tables=tables, out_dir=keep)
+        return res, failures
+    except ModelError as exc:
+        print(f"[report] whole study failed ({exc}); running cell by cell", file=sys.stderr)
+    parts = []
+    for leg in study.routes:
+        for d in leg.directions:
+            for p in study.brake_power_kw:
+                one = wr.override_study(
+                    study, brake_power_kw=[p], routes=[{"route": leg.route, "directions": [d]}]
+                )
+                try:
+                    parts.append(wr.run_study(one, n_jobs=jobs, tables=tables))
+                except ModelError as exc:
+                    failures.append((f"{leg.route} {d} {p:g} kW", str(exc)))
+    if not parts:
+        raise RuntimeError("every study cell failed: " + "; ".join(m for _, m in failures))
+    res = parts[0]
+    for name in ("voyages", "histograms", "summary", "convergence"):
+        setattr(res, name, pd.concat([getattr(r, name) for r in parts], ignore_index=True))
+    res.meta["run_seconds"] = sum(float(r.meta.get("run_seconds", 0)) for r in parts)
+    res.meta["n_draws"] = sum(int(r.meta.get("n_draws", 0)) for r in parts)
+    if keep is not None:
+        res.write(keep)
+    return res, failures
+
+
+def section_study_tables(rep: Report, res, paper: dict, failures, n_voyages: int) -> dict:
+    s = res.summary
+    powers = [float(p) for p in paper["brake_power_kw"]]
+    names = {route_key(r["route"], r["direction"]): r["name"] for r in paper["routes"]}
+    pt = paper["tables"]
+    rep.add("## 4. Route study: Tables 4-8\n")
+    rep.add(
+        f"Both routes, both directions, the four constant brake powers, {n_voyages} voyages per "
+        f"cell (paper: {paper['n_voyages']}), start times uniform in 2000-01-01 .. 2014-12-01, "
+        "retraction above Hs 6 m, abort and redraw above Hs 8 m or Tp outside 3-22 s. "
+        "Model 2 (Leishman-Beddoes) unless stated. Ours first, the paper's value beside it; our "
+        "mean saving carries its bootstrap 95 % interval.\n"
+    )
+    if failures:
+        rep.add("**Cells that could not be simulated** (ModelError; see section 6):\n")
+        rep.add("\n".join(f"* {c}: `{m}`" for c, m in failures) + "\n")
+    mean2 = pivot_cells(s, "mean_saving_pct", powers)
+    lo2 = pivot_cells(s, "ci95_low_pct", powers)
+    hi2 = pivot_cells(s, "ci95_high_pct", powers)
+    ci = {k: [f"[{fmt(a)}, {fmt(b)}]" for a, b in zip(lo2[k], hi2[k], strict=True)] for k in mean2}
+    rep.add("### Table 4: mean fuel saving [%]\n")
+    rep.add(side_by_side(mean2, pt["table4"]["values"], powers, 1, names, ci))
+    zero = pivot_cells(s, "mean_saving_pct", powers, MODEL_2, True)
+    rep.add("\n### Table 5: mean fuel saving with the foil thrust set to zero [%]\n")
+    rep.add(side_by_side(zero, pt["table5"]["values"], powers, 1, names))
+    ab = pivot_cells(s, "n_aborted", powers)
+    rep.add(f"\n### Table 6: aborted voyages (to complete {n_voyages} voyages)\n")
+    rep.add(side_by_side(ab, pt["table6"]["values"], powers, 0, names))
+    if n_voyages != paper["n_voyages"]:
+        rep.add(
+            f"\nThe paper completed {paper['n_voyages']} voyages per cell; compare rates: ours "
+            f"aborted / (completed + aborted) against the paper's value / (1000 + value).\n"
+        )
+    ret = pivot_cells(s, "retracted_time_pct", powers)
+    rep.add("\n### Table 7: sailing time with the foils retracted [%]\n")
+    rep.add(side_by_side(ret, pt["table7"]["values"], powers, 1, names))
+    em = pivot_cells(s, "emerged_time_pct", powers)
+    rep.add("\n### Table 8: sailing time with any foil section out of water [%]\n")
+    rep.add(side_by_side(em, pt["table8"]["values"], powers, 2, names))
+    mean1 = pivot_cells(s, "mean_saving_pct", powers, MODEL_1, False)
+    rep.add(
+        "\n### Model 1 (quasi-static thrust) against model 2, mean fuel saving [%]\n\n"
+        "The paper gives route results for model 2 only; model 1 is our addition. Same voyages "
+        "(common random numbers), so the difference is the thrust model alone.\n"
+    )
+    rows = []
+    for key in ROUTE_KEYS:
+        if key not in mean2:
+            continue
+        row = [names.get(key, key)]
+        for j, _ in enumerate(powers):
+            row += [fmt(mean1.get(key, [np.nan] * 4)[j]), fmt(mean2[key][j])]
+        rows.append(row)
+    header = ["route direction"]
+    for p in powers:
+        header += [f"{p:g} kW model 1", f"{p:g} kW model 2"]
+    rep.add(markdown_table(header, rows))
+    # fall with power
+    rep.add("\n### Does the mean saving fall with brake power?\n")
+    rows = []
+    verdict = {}
+    for key in ROUTE_KEYS:
+        if key not in mean2:
+            continue
+        ok2 = is_strictly_decreasing(mean2[key])
+        ok1 = is_strictly_decreasing(mean1.get(key, []))
+        verdict[key] = ok2
+        rows.append([names.get(key, key), "yes" if ok2 else "**no**", "yes" if ok1 else "no",
+                     " > ".join(fmt(x) for x in mean2[key])])  # fmt: skip
+    rep.add(markdown_table(["route direction", "model 2", "model 1", "model 2 savings [%]"], rows,
+                           "llll"))  # fmt: skip
+    return {"mean2": mean2, "mean1": mean1, "zero": zero, "aborted": ab, "retracted": ret,
+            "emerged": em, "decreasing": verdict}  # fmt: skip
+
+
+def section_histograms(rep: Report, res, paper: dict, study_out: dict) -> None:
+    from wavefoil_routes.plots import convergence_figure, histogram_figure
+
+    plt = _plt()
+    h, s, c = res.histograms, res.summary, res.convergence
+    rep.add("### Figs. 17-20: fuel-saving histograms (model 2)\n")
+    rep.add(f"Paper: {paper['figures']['fig17_20']}\n")
+    rows = []
+    sm = s[(s.thrust_model == MODEL_2) & (~s.zero_thrust.astype(bool))]
+    for _, r in sm.sort_values(["route", "direction", "brake_power_kw"]).iterrows():
+        rows.append([
+            route_key(r.route, r.direction), f"{r.brake_power_kw:g}", fmt(r.mean_saving_pct),
+            fmt(r.median_saving_pct), fmt(r.p10_saving_pct), fmt(r.p90_saving_pct),
+            fmt(r.aggregate_saving_pct), fmt(r.mean_speed_kn, 2), fmt(r.fuel_saved_t_per_voyage, 2),
+        ])  # fmt: skip
+    rep.add(
+        "Distribution of the per-voyage saving (our numbers; the paper shows the histograms "
+        "only). `aggregate` is total energy saved over total energy of the ship without foils.\n"
+    )
+    rep.add(
+        markdown_table(
+            [
+                "route direction",
+                "P_B [kW]",
+                "mean [%]",
+                "median [%]",
+                "p10 [%]",
+                "p90 [%]",
+                "aggregate [%]",
+                "mean speed [kn]",
+                "fuel saved [t/voyage]",
+            ],
+            rows,
+        )  # fmt: skip
+    )
+    for p in paper["brake_power_kw"]:
+        hp = h[(h.brake_power_kw == float(p)) & (h.thrust_model == MODEL_2) & (~h.zero_thrust)]
+        if hp.empty:
+            continue
+        sp = s[(s.brake_power_kw == float(p)) & (s.thrust_model == MODEL_2) & (~s.zero_thrust)]
+        fig = histogram_figure(hp, sp)
+        fig.set_size_inches(9, 5.6)
+        fig.tight_layout()
+        rep.figure(fig, f"fig17_20_histograms_{p}kw", f"Fuel-saving histograms at {p} kW")
+    # Fig. 21
+    rep.add("### Fig. 21: convergence of the mean saving, 2150 kW\n")
+    rep.add(f"Paper: {paper['figures']['fig21']}\n")
+    cc = c[(c.brake_power_kw == 2150.0) & (c.thrust_model == MODEL_2) & (~c.zero_thrust)]
+    if cc.empty:
+        rep.add("(no 2150 kW cells)\n")
+        return
+    rows = []
+    for (route, direction), g in cc.groupby(["route", "direction"]):
+        g = g.sort_values("n_voyages")
+        final = float(g.mean_saving_pct.iloc[-1])
+        at = {}
+        for k in (100, 200, 500):
+            sub = g[g.n_voyages >= k]
+            at[k] = float(sub.mean_saving_pct.iloc[0]) if len(sub) else np.nan
+        sem100 = g[g.n_voyages >= 100].sem_pct
+        rows.append([
+            route_key(route, direction), fmt(at[100]), fmt(at[200]), fmt(at[500]), fmt(final),
+            fmt(abs(at[100] - final), 2), fmt(float(sem100.iloc[0]) if len(sem100) else np.nan, 2),
+            str(int(g.n_voyages.iloc[-1])),
+        ])  # fmt: skip
+    rep.add(
+        markdown_table(
+            [
+                "route direction",
+                "mean @100 [%]",
+                "@200",
+                "@500",
+                "final",
+                "abs(@100 - final)",
+                "SEM @100",
+                "final n",
+            ],
+            rows,
+        )  # fmt: skip
+    )
+    fig = convergence_figure(cc)
+    rep.figure(fig, "fig21_convergence", "Mean saving against number of voyages, 2150 kW")
+    plt.close("all")
+
+
+# ============================================================================================
+# Section 5: measured diagnostics of the differences
+# ============================================================================================
+
+SECTORS = [(0.0, 45.0, "following 0-45"), (45.0, 90.0, "stern quartering 45-90"),
+           (90.0, 135.0, "bow quartering 90-135"), (135.0, 180.0001, "head 135-180")]  # fmt: skip
+
+
+def route_climate(study_file: Path = STUDY_FILE, n_points: int = 25, every_h: int = 12):
+    """Sea states of the hindcast at fixed points along every route direction, all seasons.
+
+    Returns one DataFrame per route key with ``hs``, ``tp``, ``beta_deg`` (relative heading for
+    that direction's course), ``wind_speed``, ``wind_dir_from`` and the point's ``course_rad``.
+    This is the climate of the route, not of voyages (voyages weight sea states by the time the
+    ship spends in them; slow voyages in bad weather weigh more).
+    """
+    import wavefoil_routes as wr
+    from wavefoil_routes.hindcast.readers import expand_paths, open_hindcast
+    from wavefoil_routes.hindcast.track import sample_along
+    from wavefoil_routes.voyage.route import Route
+    from wavefoil_routes.voyage.simulate import relative_wave_heading
+
+    study = wr.load_study(study_file)
+    files = [str(f) for f in expand_paths(study.hindcast.files)]
+    hc = open_hindcast(files, source=study.hindcast.source,
+                       land_search_radius_km=study.hindcast.land_search_radius_km)  # fmt: skip
+    routes_cfg = wr.load_routes(study.routes_file)
+    t0 = np.datetime64(study.window.start.replace(tzinfo=None), "h")
+    t1 = np.datetime64(study.window.end.replace(tzinfo=None), "h")
+    times = np.arange(t0, t1, np.timedelta64(every_h, "h"))
+    out = {}
+    try:
+        for leg in study.routes:
+            for d in leg.directions:
+                route = Route.from_config(routes_cfg.routes[leg.route], d)
+                dist = np.linspace(0.0, route.length_m, n_points)
+                lat, lon, course = route.position(dist)
+                sea = sample_along(hc, lat[None, :], lon[None, :], times[:, None])
+                beta = relative_wave_heading(course[None, :], np.radians(sea["wave_dir_from"]))
+                n = sea["hs"].size
+                out[route_key(leg.route, d)] = pd.DataFrame({
+                    "hs": sea["hs"].ravel(), "tp": sea["tp"].ravel(),
+                    "beta_deg": np.degrees(beta).ravel(),
+                    "wind_speed": sea["wind_speed"].ravel(),
+                    "wind_dir_from": sea["wind_dir_from"].ravel(),
+                    "course_rad": np.broadcast_to(course[None, :], sea["hs"].shape).ravel(),
+                    "month": np.broadcast_to(
+                        (times.astype("datetime64[M]").astype(int) % 12 + 1)[:, None],
+                        sea["hs"].shape).ravel(),
+                    "length_nm": np.full(n, route.length_m / 1852.0),
+                })  # fmt: skip
+    finally:
+        hc.close()
+    return out
+
+
+def _mean(x: np.ndarray) -> float:
+    """Mean of an array as float; NaN when empty."""
+    x = np.asarray(x, dtype=float)
+    return float(x.mean()) if x.size else float("nan")
+
+
+def _calm_speed(ship, brake_power_w: float, v_max_m_s: float) -> float:
+    """Calm-water speed (no wind) at a brake power. [m/s]"""
+    from wavefoil_routes.ship.resistance import calm_water_resistance, speed_for_power
+
+    v = speed_for_power(
+        np.array([brake_power_w]),
+        lambda x: calm_water_resistance(ship, x),
+        ship.propulsion.eta_d,
+        ship.propulsion.eta_s,
+        v_max_m_s,
+    )
+    return float(v[0])
+
+
+def climate_decomposition(ship, tables, climate: dict, powers_kw: Sequence[float],
+                          model: str = MODEL_2) -> pd.DataFrame:  # fmt: skip
+    """Fixed-speed energy budget of the foils over the route climate, per heading sector.
+
+    At every sample of :func:`route_climate` the ship sails at its calm-water speed for the
+    power (no speed loss, no wind: a diagnostic, not the study). With foils deployed where
+    ``Hs <= 6 m`` and where they lower the power, the energy saving splits into the thrust part
+    ``T V`` and the motion-damping part ``(dR_wave - dR_wave,foils) V``. Returns one row per
+    (route key, power, sector) with its time share and its contribution to the saving, in
+    percent of the energy of the ship without foils over all samples.
+    """
+    from wavefoil_routes.constants import KNOT
+    from wavefoil_routes.ship.resistance import calm_water_resistance
+
+    vmax = float(tables.ds["speed_kn"].values.max()) * KNOT
+    rows = []
+    for key, c in climate.items():
+        ok = (c.hs <= 8.0) & (c.tp >= 3.0) & (c.tp <= 22.0)
+        c = c[ok]
+        hs, tp, beta = c.hs.to_numpy(), c.tp.to_numpy(), np.radians(c.beta_deg.to_numpy())
+        bdeg = c.beta_deg.to_numpy()
+        for p in powers_kw:
+            v = _calm_speed(ship, p * 1e3, vmax)
+            rt = float(calm_water_resistance(ship, v))
+            lk = tables.lookup(hs, tp, beta, np.full(hs.shape, v), model)
+            th, r0 = lk["foil_thrust_n"], lk["added_resistance_n"]
+            r1 = lk["added_resistance_foils_n"]
+            deploy = (hs <= 6.0) & (th + r0 - r1 > 0)
+            total = np.maximum(rt + r0, 0.0).sum()
+            for lo, hi, name in SECTORS:
+                sec = (bdeg >= lo) & (bdeg < hi)
+                rows.append({
+                    "route_key": key, "brake_power_kw": float(p), "speed_kn": v / KNOT,
+                    "sector": name, "time_share_pct": 100 * sec.mean(),
+                    "mean_hs_m": _mean(hs[sec]),
+                    "mean_thrust_kn": _mean(th[sec & (hs <= 6)]) / 1e3,
+                    "mean_dr_kn": _mean(r0[sec]) / 1e3,
+                    "mean_dr_foils_kn": _mean(r1[sec]) / 1e3,
+                    "deployed_pct": 100 * _mean(deploy[sec]),
+                    "thrust_saving_pct": 100 * float(np.sum(th[deploy & sec]) / total),
+                    "damping_saving_pct": 100 * float(np.sum((r0 - r1)[deploy & sec]) / total),
+                    "negative_total_pct": 100 * _mean((rt + r0)[sec] < 0),
+                })  # fmt: skip
+    return pd.DataFrame(rows)
+
+
+def section_climate(rep: Report, climate: dict, paper: dict, study_out: dict | None,
+                    n_voyages: int) -> dict:  # fmt: skip
+    rep.add("## 5. Why our numbers differ: measurements\n")
+    rep.add("### 5.1 The hindcast: a synthetic sample, not ECMWF\n")
+    rep.add(
+        "The paper sailed through the ECMWF hindcast 2000-2014; a real ERA5 grid of the routes "
+        "cannot be obtained here, so our studies sail through the bundled synthetic sample "
+        "(hindcast_samples/, made by `wavefoil-routes hindcast synth`, calibrated to published "
+        "climate statistics of the routes only, never to the paper's savings; docs/hindcast.md). "
+        "Its sea states at 25 fixed points along each route, every 12 h of the study window:\n"
+    )
+    rows = []
+    for key, c in climate.items():
+        if key.endswith("reverse"):
+            continue
+        route = key.split()[0]
+        winter = c[c.month.isin([12, 1, 2])].hs.mean()
+        summer = c[c.month.isin([6, 7, 8])].hs.mean()
+        rows.append([
+            route, fmt(c.hs.mean(), 2), fmt(winter, 2), fmt(summer, 2),
+            fmt(100 * (c.hs > 6).mean(), 2), fmt(100 * (c.hs > 8).mean(), 3),
+            fmt(c.tp.mean(), 1), fmt(100 * ((c.tp < 3) | (c.tp > 22)).mean(), 3),
+        ])  # fmt: skip
+    rep.add(
+        markdown_table(
+            [
+                "route",
+                "mean Hs [m]",
+                "DJF [m]",
+                "JJA [m]",
+                "Hs > 6 m [% time]",
+                "Hs > 8 m [% time]",
+                "mean Tp [s]",
+                "Tp outside 3-22 s [%]",
+            ],
+            rows,
+        )  # fmt: skip
+    )
+    rep.add(
+        "\nCLIMATE.md targets (CMEMS reanalysis 2010-2020, ../shared/reference/metocean): route B "
+        "annual mean Hs 2.62 m (DJF 3.68, JJA 1.68), route A east of 15 W 3.23 m (DJF 4.52, JJA "
+        "1.92); P(Hs > 6 m) of order 0.5-1 % on B and of order 10 % west of Ireland (secondary "
+        "source, the only one for A).\n"
+    )
+    if study_out is not None:
+        rows = []
+        for key in ROUTE_KEYS:
+            ours = study_out["aborted"].get(key)
+            if ours is None:
+                continue
+            pv = paper["tables"]["table6"]["values"][key]
+            r_o = [100 * a / (n_voyages + a) for a in ours]
+            r_p = [100 * a / (paper["n_voyages"] + a) for a in pv]
+            rows.append(
+                [key] + [f"{fmt(a, 1)} / {fmt(b, 1)}" for a, b in zip(r_o, r_p, strict=True)]
+            )
+        rep.add(
+            "\nShare of voyage draws aborted (met Hs > 8 m or Tp outside 3-22 s), ours / paper [%] "
+            "(a direct measure of how often a voyage meets a storm in each hindcast):\n"
+        )
+        rep.add(markdown_table(["route direction"] + [f"{p} kW" for p in paper["brake_power_kw"]],
+                               rows))  # fmt: skip
+    rep.add("\n### 5.2 Which way the waves come from\n")
+    rows = []
+    for key, c in climate.items():
+        b = c.beta_deg.to_numpy()
+        shares = [100 * np.mean((b >= lo) & (b < hi)) for lo, hi, _ in SECTORS]
+        rows.append([key] + [fmt(x, 0) for x in shares] + [fmt(np.average(c.hs, weights=None), 2)])
+    rep.add(
+        "Relative wave heading met at the route points (0 following, 180 head seas), share of "
+        "time [%]:\n"
+    )
+    rep.add(
+        markdown_table(["route direction"] + [n for _, _, n in SECTORS] + ["mean Hs [m]"], rows)
+    )
+    return {}
+
+
+def section_decomposition(rep: Report, dec: pd.DataFrame, study_out: dict | None) -> None:
+    rep.add("\n### 5.3 Where the saving comes from: heading sectors at fixed speed\n")
+    rep.add(
+        "A fixed-speed budget over the route climate of 5.1 (calm-water speed of each power, no "
+        "wind, foils deployed where Hs <= 6 m and they lower the power; "
+        "`climate_decomposition` in this script). It is not the study, but it separates the "
+        "foil thrust from the motion damping and shows which headings carry the saving. "
+        "Contributions in % of the energy of the ship without foils:\n"
+    )
+    rows = []
+    for (key, p), g in dec.groupby(["route_key", "brake_power_kw"], sort=False):
+        row = [key, f"{p:g}", fmt(g.speed_kn.iloc[0], 1)]
+        for _, _, name in SECTORS:
+            r = g[g.sector == name].iloc[0]
+            row.append(f"{fmt(r.thrust_saving_pct)} + {fmt(r.damping_saving_pct)}")
+        row.append(fmt(g.thrust_saving_pct.sum() + g.damping_saving_pct.sum()))
+        if study_out is not None and key in study_out["mean2"]:
+            j = [686.0, 1225.0, 2150.0, 3724.0].index(float(p))
+            row.append(fmt(study_out["mean2"][key][j]))
+        else:
+            row.append("-")
+        rows.append(row)
+    rep.add(
+        markdown_table(
+            ["route direction", "P_B [kW]", "V [kn]"]
+            + [f"{n}: thrust + damping" for _, _, n in SECTORS]
+            + ["total [%]", "study mean [%]"],
+            rows,
+        )
+    )
+    g = dec[dec.brake_power_kw == 2150.0]
+    rows = []
+    for key, gg in g.groupby("route_key", sort=False):
+        for _, r in gg.iterrows():
+            rows.append([key, r.sector, fmt(r.time_share_pct, 0), fmt(r.mean_hs_m, 2),
+                         fmt(r.mean_thrust_kn, 1), fmt(r.mean_dr_kn, 1), fmt(r.mean_dr_foils_kn, 1),
+                         fmt(r.deployed_pct, 0), fmt(r.negative_total_pct, 1)])  # fmt: skip
+    rep.add("\nPer sector at 2150 kW (table values averaged over the samples of the sector):\n")
+    rep.add(
+        markdown_table(
+            [
+                "route direction",
+                "sector",
+                "time [%]",
+                "mean Hs [m]",
+                "mean thrust [kN]",
+                "mean dR_wave [kN]",
+                "mean dR_wave foils [kN]",
+                "foils worth deploying [% time]",
+                "R_T + dR_wave < 0 [% time]",
+            ],
+            rows,
+            "ll" + "r" * 7,
+        )  # fmt: skip
+    )
+
+
+# ============================================================================================
+# Section 6: findings (checks of invariants; bugs go to the issue tracker)
+# ============================================================================================
+
+
+def following_sea_check(ship, tables) -> dict:
+    """Added resistance in following seas against head seas and the calm-water resistance.
+
+    Physics: in following seas (beta = 0) the mean drift force of a ship is small against head
+    seas (the waves overtake slowly, the motions are small and the reflected waves leave from
+    the stern). A mean *forward* force comparable with the calm-water resistance is not
+    physical. Computed directly (strip theory now) and from the performance tables (as built),
+    so a stale table shows too.
+    """
+    from wavefoil_routes.config import TablesConfig
+    from wavefoil_routes.constants import KNOT
+    from wavefoil_routes.ship.resistance import calm_water_resistance
+    from wavefoil_routes.tables.build import (
+        hydro_grid,
+        hydro_omega_grid,
+        irregular_added_resistance,
+    )
+
+    hs, tp = 3.0, 9.0
+    om = hydro_omega_grid(TablesConfig())
+    rows = []
+    worst = 0.0
+    for vk in (0.0, 6.0, 12.0, 18.0):
+        u = vk * KNOT
+        rt = float(calm_water_resistance(ship, u)) / 1e3 if u > 0 else float("nan")
+        grid = hydro_grid(ship, np.array([u]), np.array([0.0, np.pi]), om)
+        per = irregular_added_resistance(grid.qtf, om, grid.heading_rad, [tp], [0.0, np.pi])
+        d0, d180 = per[0, 0, 0] * hs**2 / 1e3, per[0, 1, 0] * hs**2 / 1e3
+        t0 = t180 = float("nan")
+        if tables is not None:
+            t0 = float(tables.lookup(hs, tp, 0.0, u)["added_resistance_n"]) / 1e3
+            t180 = float(tables.lookup(hs, tp, np.pi, u)["added_resistance_n"]) / 1e3
+        if u > 0:
+            worst = min(worst, d0 / rt, t0 / rt if np.isfinite(t0) else 0.0)
+        rows.append([f"{vk:g}", fmt(rt, 1), fmt(d0, 1), fmt(t0, 1), fmt(d180, 1), fmt(t180, 1)])
+    return {"rows": rows, "worst_ratio": worst, "hs": hs, "tp": tp}
+
+
+def section_findings(rep: Report, fs: dict, study_out: dict | None, failures) -> None:
+    rep.add("## 6. Checks, and findings that need work in other modules\n")
+    rep.add(
+        f"**Added resistance in following seas** (Hs {fs['hs']} m, Tp {fs['tp']} s), computed "
+        "now by strip theory and read from the performance tables [kN]. Following seas should "
+        "give a small value next to head seas, never a forward push comparable with R_T:\n"
+    )
+    rep.add(
+        markdown_table(
+            [
+                "speed [kn]",
+                "R_T",
+                "following, direct",
+                "following, tables",
+                "head, direct",
+                "head, tables",
+            ],
+            fs["rows"],
+        )  # fmt: skip
+    )
+    n = 0
+    if fs["worst_ratio"] < -0.2:
+        n += 1
+        rep.add(
+            f"\n**{n}. Following-sea added resistance is a large forward force** (down to "
+            f"{100 * fs['worst_ratio']:.0f} % of R_T). The ship without foils then sails faster "
+            "in following seas than in calm water, and at high power no speed inside the tables "
+            "balances the power (ModelError).\n"
+        )
+    if failures:
+        n += 1
+        rep.add(
+            f"\n**{n}. Study cells that failed.** "
+            + "; ".join(f"{c}: {m}" for c, m in failures)
+            + "\n"
+        )
+    if study_out is not None:
+        bad = [k for k, ok in study_out["decreasing"].items() if not ok]
+        if bad:
+            n += 1
+            rep.add(
+                f"\n**{n}. Mean saving does not fall with brake power** on: {', '.join(bad)} "
+                "(section 4). The sector budget of 5.3 shows which headings carry it.\n"
+            )
+    if n == 0:
+        rep.add("\nNo check failed.\n")
+
+
+def section_additions(rep: Report, res) -> None:
+    rep.add("## 7. What the tool adds beyond the paper\n")
+    s = res.summary
+    sm = s[(s.thrust_model == MODEL_2) & (~s.zero_thrust.astype(bool))]
+    width = (sm.ci95_high_pct - sm.ci95_low_pct).to_numpy()
+    rep.add(
+        "* **Confidence intervals.** Every mean saving carries a seeded bootstrap 95 % interval "
+        f"(Table 4 above; widths {np.min(width):.1f}-{np.max(width):.1f} percentage points at "
+        "this voyage count), and the convergence table gives the standard error at 100 voyages, "
+        "so Fig. 21's 'enough voyages' becomes a number.\n"
+        "* **Model comparison on common random numbers.** Model 1 and model 2 (and the "
+        "zero-thrust variant) sail the same voyages, so their differences are the thrust model "
+        "alone, not sampling noise.\n"
+        "* **Distributions and fleet figures.** Median, 10th and 90th percentiles of the "
+        "per-voyage saving, the aggregate (energy-weighted) saving, mean speed, and fuel and CO2 "
+        "per voyage in tonnes (configurable SFOC and emission factor).\n"
+        "* **Open models and data.** The strip theory, foil models, tables and hindcast reader are "
+        "open; any ship (offsets or particulars), section (CSV), route (waypoints) or hindcast "
+        "(ERA5, ERA-Interim, CMEMS) can be studied, and the tables record their provenance.\n"
+        "* **Reproducibility.** One seed decides every voyage; results do not depend on the "
+        "number of workers; this report regenerates with `make report`.\n"
+    )
+
+
+# ============================================================================================
+# Main
+# ============================================================================================
+
+
+def _header(rep: Report, args, meta: dict, tables_source: str, n_voyages: int) -> None:
+    import wavefoil_routes as wr
+
+    rep.add("# Validation against the route study\n")
+    rep.add(
+        "Generated by `make report` (docs/make_report.py) on "
+        f"{datetime.now(timezone.utc).strftime('%Y-%m-%d %H:%M UTC')}, wavefoil-routes "
+        f"{wr.__version__}, commit {_git_commit()}. Do not edit by hand: change the generator.\n"
+    )
+    rep.add(
+        "The route study: Boeckmann, Steen & Myrhaug, *Fuel savings for a general cargo ship "
+        "employing retractable bow foils* (../shared/seeds/001_ab7b6f2ac3b82ea2.txt). Its numbers "
+        "(calm-water powers, Tables 4-8) are typed into docs/paper_values.yaml; its figures are "
+        "not in the text we have, so for Figs. 7-21 we compare with what its text says about "
+        "them and give our own numbers in tables.\n"
+    )
+    rep.add(
+        f"* Hindcast: {meta.get('hindcast_source', '?')} "
+        f"(synthetic: {meta.get('hindcast_synthetic', '?')}), the bundled sample in "
+        "hindcast_samples/ (not regenerated).\n"
+        f"* Performance tables: `{Path(tables_source).name}` "
+        f"(key {meta.get('tables_tables_key', '?')}).\n"
+        f"* Voyages per study cell: {n_voyages}"
+        + (" (the paper's 1000)" if n_voyages == 1000 else " (paper: 1000)")
+        + f"; study run time {float(meta.get('run_seconds', float('nan'))):.0f} s with "
+        f"{args.jobs} worker(s).\n"
+        "* No model constant was tuned to make a table match.\n"
+    )
+    if args.reuse_results:
+        rep.add(f"* **Development run:** study results reused from `{args.reuse_results}`.\n")
+    if args.tables:
+        rep.add(f"* **Development run:** tables from `{args.tables}`, not the shipped ones.\n")
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--n-voyages", type=int, default=1000, help="voyages per study cell")
+    ap.add_argument("--jobs", type=int, default=2, help="worker processes for the study")
+    ap.add_argument("--out-dir", type=Path, default=DOCS, help="where validation.md goes")
+    ap.add_argument("--tables", type=Path, default=None, help="table file (development)")
+    ap.add_argument("--reuse-results", type=Path, default=None, help="study output folder")
+    ap.add_argument("--keep-results", type=Path, default=None, help="write the study here")
+    args = ap.parse_args(argv)
+
+    import wavefoil_routes as wr
+    from wavefoil_routes.tables import PerformanceTables
+
+    t_start = time.perf_counter()
+    paper = load_paper_values()
+    ship = wr.load_ship(SHIP_FILE)
+    rep = Report(args.out_dir)
+    for old in rep.fig_dir.glob(f"{FIG_PREFIX}*.png"):
+        old.unlink()
+    if args.tables is not None:
+        tables = PerformanceTables.from_file(args.tables)
+    else:
+        tables = PerformanceTables.open(ship)
+    body = Report(args.out_dir)  # sections first, header last (it needs the run facts)
+
+    timed(body, "calm water", lambda: section_calm_water(body, ship, paper))
+    timed(body, "Fig. 7", lambda: section_raos(body, ship, paper))
+    timed(body, "Fig. 8", lambda: section_added_resistance(body, ship, paper, tables))
+    timed(body, "Figs. 10-13", lambda: section_foil_forces(body, ship, paper, tables))
+    timed(body, "Figs. 14-16", lambda: section_thrust_power(body, ship, paper, tables))
+
+    failures: list = []
+    if args.reuse_results is not None:
+        res = wr.read_results(args.reuse_results)
+        n_voy = int(res.summary.n_voyages.max())
+    else:
+        res, failures = timed(
+            body,
+            "study",
+            lambda: run_paper_study(
+                args.n_voyages, args.jobs, tables, args.keep_results
+            ),  # fmt: skip
+        )
+        n_voy = args.n_voyages
+    study_out = timed(body, "Tables 4-8",
+                      lambda: section_study_tables(body, res, paper, failures, n_voy))  # fmt: skip
+    timed(body, "Figs. 17-21", lambda: section_histograms(body, res, paper, study_out))
+    climate = timed(body, "route climate", route_climate)
+    timed(body, "climate tables", lambda: section_climate(body, climate, paper, study_out, n_voy))
+    dec = timed(body, "decomposition", lambda: climate_decomposition(
+        ship, tables, climate, [float(p) for p in paper["brake_power_kw"]]))  # fmt: skip
+    section_decomposition(body, dec, study_out)
+    fs = timed(body, "following seas", lambda: following_sea_check(ship, tables))
+    section_findings(body, fs, study_out, failures)
+    section_additions(body, res)
+
+    _header(rep, args, res.meta, getattr(tables, "source", "?"), n_voy)
+    rep.parts += body.parts
+    rep.figures += body.figures
+    total = time.perf_counter() - t_start
+    rep.add(
+        "---\nGeneration times [s]: "
+        + ", ".join(f"{k} {v:.0f}" for k, v in body.timings.items())
+        + f"; total {total:.0f} s.\n"
+    )
+    path = rep.write()
+    print(f"[report] wrote {path} and {len(rep.figures)} figures in {total:.0f} s", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -162,3 +162,43 @@ def test_gap_in_time_is_an_error(tmp_path):
     with pytest.raises(HindcastError, match="no wave data between"):
         sample_along(hc, 60.0, -10.0, TIME[4])
     assert np.isfinite(sample_along(hc, 60.0, -10.0, TIME[1])["hs"])
+
+
+def test_wave_and_wind_on_different_grids_and_times(tmp_path):
+    """Waves 3-hourly on 1 x 2 deg, wind hourly on 0.5 deg, in separate files: each field is
+    interpolated on its own grid, and trilinear fields come back exactly for both."""
+    t_w = np.arange(9) * np.timedelta64(3, "h") + np.datetime64("2010-01-01T00", "ns")
+    t_a = np.arange(25) * np.timedelta64(1, "h") + np.datetime64("2010-01-01T00", "ns")
+    lat_a, lon_a = np.arange(63.0, 55.9, -0.5), np.arange(338.0, 357.1, 0.5)
+
+    def grid(t, lat, lon):
+        th = (t - t[0]) / np.timedelta64(1, "h")
+        return np.meshgrid(th, lat, ((lon + 180) % 360) - 180, indexing="ij")
+
+    t3, la3, lo3 = grid(t_w, LAT, LON)
+    dims = ("time", "latitude", "longitude")
+    waves = xr.Dataset(
+        {
+            "swh": (dims, trilinear(t3, la3, lo3).astype("f4")),
+            "pp1d": (dims, np.full(t3.shape, 10.0, "f4")),
+            "mwd": (dims, np.full(t3.shape, 300.0, "f4")),
+        },
+        coords={"time": t_w, "latitude": LAT, "longitude": LON},
+    )
+    t3, la3, lo3 = grid(t_a, lat_a, lon_a)
+    speed = (3.0 + 0.1 * la3 - 0.05 * lo3 + 0.02 * t3).astype("f4")
+    wind = xr.Dataset(
+        {"u10": (dims, speed), "v10": (dims, np.zeros_like(speed))},
+        coords={"time": t_a, "latitude": lat_a, "longitude": lon_a},
+    )
+    waves.to_netcdf(tmp_path / "waves.nc")
+    wind.to_netcdf(tmp_path / "wind.nc")
+    hc = open_hindcast([tmp_path / "wind.nc", tmp_path / "waves.nc"])
+    assert hc.wave.lat.size == LAT.size and hc.wind.lat.size == lat_a.size
+    la, lo = np.array([57.3, 61.8]), np.array([-19.1, -4.3])
+    th = np.array([4.4, 20.9])
+    t = t_w[0] + (th * 3600e9).astype("timedelta64[ns]")
+    got = sample_along(hc, la, lo, t)
+    np.testing.assert_allclose(got["hs"], trilinear(th, la, lo), rtol=2e-6)
+    np.testing.assert_allclose(got["wind_speed"], 3.0 + 0.1 * la - 0.05 * lo + 0.02 * th, rtol=2e-6)
+    np.testing.assert_allclose(got["wind_dir_from"], 270.0, atol=1e-9)

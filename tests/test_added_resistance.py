@@ -115,16 +115,18 @@ def test_qtf_symmetric_and_zero_in_long_waves(ship):
     assert np.all(np.abs(a[..., 0]) < 1e-3 * np.abs(a).max())
 
 
+def _lp_miss(speed_kn: float, ours: int, theirs: int, factor: float):
+    reason = f"bare-hull QTF peak {ours} kN/m2 vs L&P {theirs} kN/m2 (factor {factor})"
+    return pytest.param(speed_kn, marks=pytest.mark.xfail(strict=True, reason=reason))
+
+
 @pytest.mark.parametrize(
     "speed_kn",
     [
         6.0,
-        pytest.param(
-            12.0,
-            marks=pytest.mark.xfail(
-                strict=True, reason="bare-hull QTF peak 186 kN/m2 vs L&P 291 kN/m2 (factor 1.57)"
-            ),
-        ),
+        _lp_miss(9.0, 147, 224, 1.53),
+        _lp_miss(12.0, 186, 291, 1.57),
+        _lp_miss(15.0, 228, 345, 1.51),
         18.0,
     ],
 )

@@ -22,7 +22,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ..errors import HindcastError
+from ..errors import HindcastError, UserInputError
 from .readers import Component, Hindcast
 
 __all__ = ["sample_along", "preload", "constant_speed_track", "EARTH_RADIUS_M"]
@@ -368,8 +368,8 @@ def constant_speed_track(
     pandas.DataFrame
         Columns ``time`` (datetime64[ns]), ``distance_m``, ``lat``, ``lon`` [deg], ``course_rad``.
     """
-    if speed_m_s <= 0 or step_s <= 0:
-        raise HindcastError(f"speed ({speed_m_s} m/s) and time step ({step_s} s) must be > 0")
+    if not (speed_m_s > 0 and step_s > 0):
+        raise UserInputError(f"speed ({speed_m_s} m/s) and time step ({step_s} s) must be > 0")
     duration = route.length_m / speed_m_s
     t = np.arange(0.0, duration, step_s)
     t = np.append(t, duration) if t[-1] < duration else t

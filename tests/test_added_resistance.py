@@ -14,6 +14,7 @@ from wavefoil_routes.seakeeping.added_resistance import (
     draught_factor_fujii_takahashi,
     faltinsen_reflection,
     liu_papanikolaou,
+    stawave2,
 )
 from wavefoil_routes.ship.hull import Hull
 
@@ -145,3 +146,15 @@ def test_liu_papanikolaou_following_seas_refused():
     """The formula's following-sea branch is not implemented: a clear error, no number."""
     with pytest.raises(NotImplementedPhysicsError):
         liu_papanikolaou(100, 19, 6, 0.6, 5.0, 0.0, 0.8)
+
+
+@pytest.mark.parametrize("speed_kn", [9.0, 12.0, 15.0, 18.0])
+def test_bare_hull_vs_stawave2_peak(ship, speed_kn):
+    """Bare-hull head-sea QTF peak within a factor 1.5 of STAwave-2 (ITTC 7.5-04-01-01.2), a
+    second independent empirical estimate (Fn 0.15-0.30 here, inside its stated range)."""
+    omega = np.linspace(0.3, 2.0, 341)
+    ours = added_resistance_qtf(ship, [speed_kn * KNOT], [np.pi], omega, foils=False)[0, 0]
+    h = ship.hull
+    sta = stawave2(h.lpp_m, h.beam_m, h.draught_m, h.cb, speed_kn * KNOT, omega)
+    ratio = sta.max() / ours.max()
+    assert 1 / 1.5 < ratio < 1.5

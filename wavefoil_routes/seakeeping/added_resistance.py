@@ -28,8 +28,9 @@ Our model (with or without foils) is the sum of two parts:
   reflection and changes its sign when the ship outruns the wave energy (``U > g / (2 omega)``),
   where Faltinsen's head-sea form would instead double it.
 
-Liu & Papanikolaou (2020) is implemented separately (:func:`liu_papanikolaou`) as an independent
-empirical estimate for the bare hull.
+Liu & Papanikolaou (2020) (:func:`liu_papanikolaou`) and STAwave-2 (:func:`stawave2`, ITTC
+7.5-04-01-01.2, head seas) are implemented separately as independent empirical estimates for the
+bare hull.
 
 Headings: ``beta`` in radians, 0 following, pi head seas. Frequencies are absolute wave
 frequencies.
@@ -54,6 +55,7 @@ __all__ = [
     "added_resistance_qtf",
     "qtf_from_solution",
     "liu_papanikolaou",
+    "stawave2",
 ]
 
 
@@ -295,3 +297,60 @@ def liu_papanikolaou(
 
     r_r = (2.25 / 4.0) * (alpha_t(T) * (r1 + r2) + alpha_t(t_run) * (r3 + r4))
     return r_m + r_r * rho * g * B
+
+
+def stawave2(
+    lpp_m: float,
+    beam_m: float,
+    draught_m: float,
+    cb: float,
+    speed_m_s: ArrayLike,
+    omega_rad_s: ArrayLike,
+    kyy: float = 0.25,
+    rho: float = RHO_WATER,
+    g: float = G,
+) -> NDArray[np.float64]:
+    """STAwave-2 added resistance in head seas (ITTC 7.5-04-01-01.2, 2014). [N/m^2]
+
+    Parameters
+    ----------
+    lpp_m, beam_m, draught_m
+        Main dimensions. [m]
+    cb
+        Block coefficient. [-]
+    speed_m_s, omega_rad_s
+        Broadcastable ship speed [m/s] and wave frequency [rad/s]; head seas.
+    kyy
+        Pitch radius of gyration / Lpp. [-]
+
+    Returns
+    -------
+    numpy.ndarray
+        ``R_aw / zeta_a**2`` (motion part + reflection part). [N/m^2]
+
+    Notes
+    -----
+    ``R_AWR = 1/2 rho g B alpha1``,
+    ``alpha1 = pi^2 I1^2(1.5kT)/(pi^2 I1^2(1.5kT) + K1^2(1.5kT)) f1``,
+    ``f1 = 0.692 (U/sqrt(T g))^0.769 + 1.81 CB^6.95``;
+    ``R_AWM = 4 rho g B^2/L wbar^b1 exp[(b1/d1)(1 - wbar^d1)] 60.3 CB^1.34 Fn^1.5 exp(-3.5 Fn)``,
+    ``wbar = sqrt(L/g) kyy^(1/3) omega / (1.17 Fn^-0.143)``, ``b1 = 11, d1 = 14`` for
+    ``wbar < 1``, else ``b1 = -8.5, d1 = -566 (L/B)^-2.66``. Stated validity: 75-350 m,
+    L/B 4-9, B/T 2.2-5.5, Fn 0.10-0.30, CB 0.5-0.9. Coefficients as quoted from the ITTC
+    procedure in SINTEF's shipdesignlab API reference (one source, not checked against ITTC).
+    """
+    u, w0 = np.broadcast_arrays(np.asarray(speed_m_s, float), np.asarray(omega_rad_s, float))
+    L, B, T = lpp_m, beam_m, draught_m
+    fn = np.maximum(u / np.sqrt(g * L), 1e-9)
+    wbar = np.sqrt(L / g) * kyy ** (1.0 / 3.0) * w0 / (1.17 * fn**-0.143)
+    low = wbar < 1.0
+    b1 = np.where(low, 11.0, -8.5)
+    d1 = np.where(low, 14.0, -566.0 * (L / B) ** -2.66)
+    r_m = (
+        4.0 * rho * g * B * B / L * wbar**b1 * np.exp(b1 / d1 * (1.0 - wbar**d1))
+        * 60.3 * cb**1.34 * fn**1.5 * np.exp(-3.5 * fn)
+    )  # fmt: skip
+    kt = 1.5 * w0 * w0 / g * T
+    f1 = 0.692 * (u / np.sqrt(T * g)) ** 0.769 + 1.81 * cb**6.95
+    r_r = 0.5 * rho * g * B * draught_factor_fujii_takahashi(kt) * f1
+    return r_m + r_r

@@ -2,7 +2,8 @@
 
 Figures: seconds to generate and write the full 2000-2014 sample; seconds to open it; seconds
 to sample 16,000 voyages x 100 steps along Route A (first call, which reads the grid nodes,
-and a repeat from memory); and the sample's size.
+and a repeat from memory); the sample's size, and the fraction of the committed files that the
+generator rewrites byte for byte.
 """
 
 from __future__ import annotations
@@ -25,6 +26,12 @@ def run() -> dict[str, float]:
         paths = write_sample(tmp, SynthConfig())
         out["hindcast_synth_full_window_s"] = time.perf_counter() - t0
         out["hindcast_sample_size_mib"] = sum(p.stat().st_size for p in paths) / 2**20
+        committed = Path(__file__).resolve().parents[1] / "hindcast_samples"
+        same = [
+            (committed / p.name).is_file() and (committed / p.name).read_bytes() == p.read_bytes()
+            for p in paths
+        ]
+        out["hindcast_sample_reproduced_fraction"] = sum(same) / len(same)
         t0 = time.perf_counter()
         hc = open_hindcast([str(Path(tmp) / "*.nc")])
         out["hindcast_open_15_files_s"] = time.perf_counter() - t0

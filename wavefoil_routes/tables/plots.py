@@ -155,3 +155,49 @@ def plot_thrust_and_power(
     plt.close(fig)
     tmp.replace(path)
     return path
+
+
+def plot_added_resistance_and_emergence(
+    tables: PerformanceTables, path: Path | str, hs_m=(2.5, 3.5, 4.5), speed_kn: float = 12.0
+) -> Path:
+    """Added resistance in head seas with and without foils (the route study's Fig. 8a/8b
+    analogue: against Tp at ``speed_kn`` and against speed at Tp 9.1 s) and the emerged time
+    fraction against Hs (head seas, Tp 9.1 s)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    ds = tables.ds
+    tp = np.linspace(ds["tp_s"].values[0], ds["tp_s"].values[-1], 191)
+    vk = np.linspace(ds["speed_kn"].values[0], ds["speed_kn"].values[-1], 91)
+    fig, ax = plt.subplots(1, 3, figsize=(14, 4.2))
+    for i, hs in enumerate(np.atleast_1d(hs_m)):
+        c = f"C{i}"
+        a = tables.lookup(hs, tp, np.pi, speed_kn * KNOT, "quasi-static")
+        ax[0].plot(tp, a["added_resistance_n"] / 1e3, "--", color=c)
+        ax[0].plot(tp, a["added_resistance_foils_n"] / 1e3, "-", color=c, label=f"Hs {hs:g} m")
+        b = tables.lookup(hs, 9.1, np.pi, vk * KNOT, "quasi-static")
+        ax[1].plot(vk, b["added_resistance_n"] / 1e3, "--", color=c)
+        ax[1].plot(vk, b["added_resistance_foils_n"] / 1e3, "-", color=c, label=f"Hs {hs:g} m")
+    hs_all = np.linspace(0, ds["hs_m"].values[-1], 161)
+    for j, v in enumerate((3.0, 9.0, 15.0)):
+        e = tables.lookup(hs_all, 9.1, np.pi, v * KNOT, "quasi-static")["emerged_time_frac"]
+        ax[2].plot(hs_all, e, color=f"C{j + 3}", label=f"{v:g} kn")
+    ax[0].set(xlabel="Tp [s]", ylabel="added resistance [kN]",
+              title=f"head seas, {speed_kn:g} kn (solid: with foils)")  # fmt: skip
+    ax[1].set(xlabel="ship speed [kn]", ylabel="added resistance [kN]",
+              title="head seas, Tp 9.1 s (solid: with foils)")  # fmt: skip
+    ax[2].set(xlabel="Hs [m]", ylabel="emerged time fraction [-]",
+              title="any foil section out of water, head seas, Tp 9.1 s")  # fmt: skip
+    for a_ in ax:
+        a_.grid(alpha=0.3)
+        a_.legend(fontsize=8)
+    fig.tight_layout()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
+    fig.savefig(tmp, dpi=110)
+    plt.close(fig)
+    tmp.replace(path)
+    return path

@@ -104,6 +104,7 @@ def write_atomic(ds: xr.Dataset, path: Path | str) -> Path:
             v: {"zlib": True, "complevel": 4} for v in ds.data_vars if ds[v].dtype.kind in "fiu"
         }
         ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding)
+        os.chmod(tmp, 0o644)  # mkstemp makes it private; tables are shared data
         os.replace(tmp, path)
     finally:
         if os.path.exists(tmp):

@@ -4,7 +4,7 @@
   heave and pitch, against Journee (1992) (needs the shared reference data);
 * ``seakeeping_rao.png`` - case vessel, head seas, 0/9/18 kn, with and without foils (Fig. 7);
 * ``seakeeping_qtf.png`` - case vessel added-resistance QTF in head seas at 12 kn with and without
-  foils, with Liu & Papanikolaou (2020) for the bare hull;
+  foils, with Liu & Papanikolaou (2020) and STAwave-2 for the bare hull;
 * ``seakeeping_fig8.png`` - mean added resistance in head seas vs Tp at 12 kn and vs speed at
   Tp = 9.1 s, Hs 2.5/3.5/4.5 m, with and without foils (Fig. 8).
 """
@@ -20,7 +20,7 @@ import pandas as pd
 from ..config import load_ship
 from ..constants import KNOT, G
 from ..ship.hull import hull_from_offsets, hydrostatics
-from .added_resistance import added_resistance_qtf, liu_papanikolaou
+from .added_resistance import added_resistance_qtf, liu_papanikolaou, stawave2
 from .results import plot_fig7
 from .strip_theory import solve_motions, strip_model
 
@@ -124,9 +124,11 @@ def make_figures(out: Path | str, ship_file: Path | str, shared: Path | str | No
         ax.plot(omega, q0, c + "--", label=f"{kn} kn no foils")
         ax.plot(omega, q1, c + "-", label=f"{kn} kn foils")
         ax.plot(omega, lp, c + ":", label=f"{kn} kn Liu & Papanikolaou")
+        sta = stawave2(h.lpp_m, h.beam_m, h.draught_m, h.cb, u, omega) / 1e3
+        ax.plot(omega, sta, c + "-.", lw=0.8, label=f"{kn} kn STAwave-2")
     ax.set(xlabel="omega [rad/s]", ylabel="R_aw / zeta_a^2 [kN/m^2]", title="head seas")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, ncol=3)
+    ax.legend(fontsize=6, ncol=2)
     fig.savefig(out / "seakeeping_qtf.png", dpi=110)
     plt.close(fig)
 

@@ -2,8 +2,10 @@
 
 Figures: ``lb_ns_per_section_step`` (the L-B kernel, full histories written), its streaming form
 ``lb_stats_ns_per_section_step`` (time-mean statistics only), ``lb_batch_sections`` and
-``lb_steps``. Inputs are irregular (sums of random-phase sinusoids in angle and speed, excursions
-past stall, a few sections leaving the water) so every branch of the kernel is exercised.
+``lb_steps``. Inputs are irregular (sums of random-phase sinusoids in angle, speed and pitch
+rate, excursions past stall, a few sections leaving the water) so every branch of the kernel is
+exercised. Times are process CPU time (one thread), the best of two runs, so that other jobs on a
+shared machine inflate them less.
 """
 
 from __future__ import annotations
@@ -33,13 +35,14 @@ def _inputs(n_steps: int, n_batch: int, seed: int = 1):
     speed = 6.0 + 1.0 * np.sin(0.8 * t + rng.uniform(0, 6, n_batch))
     wet = np.ones((n_steps, n_batch), dtype=bool)
     wet[:, ::50] = np.sin(0.3 * t[:, 0])[:, None] > -0.9
-    return alpha, speed, wet
+    qrate = 0.05 * np.sin(0.7 * t + rng.uniform(0, 6, n_batch))
+    return alpha, speed, wet, qrate
 
 
 def run() -> dict[str, float | int]:
     sec = load_section("naca0015")
     chord = np.full(N_BATCH, 2.65)
-    alpha, speed, wet = _inputs(N_STEPS, N_BATCH)
+    alpha, speed, wet, qrate = _inputs(N_STEPS, N_BATCH)
     # compile / warm up on a small batch
     leishman_beddoes(alpha[:50, :10], speed[:50, :10], DT_S, chord[:10], sec, 6.54, wet[:50, :10])
     leishman_beddoes_stats(
@@ -48,12 +51,16 @@ def run() -> dict[str, float | int]:
     best = np.inf
     for _ in range(2):
         t0 = time.process_time()
-        leishman_beddoes(alpha, speed, DT_S, chord, sec, 6.54, wet, state=LBState.new(N_BATCH))
+        leishman_beddoes(
+            alpha, speed, DT_S, chord, sec, 6.54, wet, qrate, state=LBState.new(N_BATCH)
+        )
         best = min(best, time.process_time() - t0)
     best_s = np.inf
     for _ in range(2):
         t0 = time.process_time()
-        leishman_beddoes_stats(alpha, speed, DT_S, chord, sec, 6.54, wet, stats=ForceStats(N_BATCH))
+        leishman_beddoes_stats(
+            alpha, speed, DT_S, chord, sec, 6.54, wet, qrate, stats=ForceStats(N_BATCH)
+        )
         best_s = min(best_s, time.process_time() - t0)
     n = N_BATCH * N_STEPS
     return {

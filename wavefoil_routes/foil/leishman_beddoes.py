@@ -9,7 +9,8 @@ deviation from L-B 1989; the short version, step ``n`` of one section:
 
 1. Semichord time ``dS = 2 U dt / c``. Angle surrogate ``a_s`` = ``alpha`` up to
    ``alpha_max_deg`` (50 deg), reflected about 90 deg in reverse flow so that it is continuous
-   through +-180 deg; 3/4-chord angle ``a_c = a_s + c q / (2 U)`` with the pitch rate ``q``.
+   through +-180 deg; 3/4-chord angle ``a_c = a_s + c q / (2 U)`` with the pitch rate ``q``,
+   the pitch-rate part clipped to +-0.25 rad so that it stays bounded as ``U -> 0``.
 2. Attached flow, circulatory: deficiency functions ``X, Y`` (Beddoes' recursion) with R. T.
    Jones' incompressible Wagner constants; ``a_E = a_c - X - Y``, ``CN_C = CN_alpha a_E``.
 3. Impulsive (apparent mass) normal force of a thin plate in incompressible flow:
@@ -486,6 +487,7 @@ def _lb_block(
     hinv_tf = 0.5 / Tf0
     hinv_tv = 0.5 / Tv0
     inv_cna = 1.0 / cna
+    qcap = 0.25  # largest pitch-rate angle c q / (2 U) [rad]
     for n in range(nt):
         for b in range(b0, b1):
             c = chord[b]
@@ -519,7 +521,8 @@ def _lb_block(
             ue = u if u > umin else umin
             q = qrate[n, b] if has_q else 0.0
             inv_ue = 1.0 / ue
-            ac = a_s + 0.5 * c * q * inv_ue
+            # 3/4-chord angle; the pitch-rate part is clipped to +-qcap (bounded as U -> 0)
+            ac = a_s + min(max(0.5 * c * q * inv_ue, -qcap), qcap)
             w = u * (sa if m == aa else np.sin(a_s))
             fresh = st[_FRESH, b] > 0.5
             if fresh:

@@ -84,7 +84,8 @@ def test_run_writes_tables_with_metadata_and_prints_summary(env, tmp_path, capsy
 def test_overrides_and_one_vs_two_jobs_identical(env, tmp_path, capsys):
     """--n-voyages/--seed/--brake-power-kw/--hindcast override the study; jobs 1 and 2 agree.
 
-    Parquet contents (the tables, not the timing metadata) are identical for 1 and 2 jobs.
+    Parquet contents (the tables, not the timing metadata) are identical for 1 job and for 2 jobs
+    with the voyages cut into 6 tasks.
     """
     study = _study(env, tmp_path / "s", n_voyages=50, routes=(("B", ["forward", "reverse"]),))
     common = ["--n-voyages", 3, "--seed", 5, "--brake-power-kw", 1225, 2150, "--no-progress"]
@@ -93,10 +94,25 @@ def test_overrides_and_one_vs_two_jobs_identical(env, tmp_path, capsys):
     for jobs in (1, 2):
         out = tmp_path / f"j{jobs}"
         code, _, err = _cli(
-            ["run", study, "--out", out, "--jobs", jobs, "--hindcast", *hc, *common], capsys
+            [
+                "run",
+                study,
+                "--out",
+                out,
+                "--jobs",
+                jobs,
+                "--chunk-voyages",
+                2 if jobs == 2 else 100,
+                "--hindcast",
+                *hc,
+                *common,
+            ],
+            capsys,  # fmt: skip
         )
         assert code == 0, err
         outs.append(out)
+    meta = [pq.read_schema(o / "summary.parquet").metadata for o in outs]
+    assert [m[b"wavefoil_routes.n_tasks"] for m in meta] == [b"1", b"6"]
     for name in ("voyages", "histograms", "summary", "convergence"):
         a = pq.read_table(outs[0] / f"{name}.parquet").replace_schema_metadata(None)
         b = pq.read_table(outs[1] / f"{name}.parquet").replace_schema_metadata(None)

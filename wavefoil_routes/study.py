@@ -72,6 +72,9 @@ _J_PER_KWH = 3.6e6
 
 #: Largest default number of voyages marched together in one task.
 MAX_CHUNK_VOYAGES = 20_000
+#: Smallest default task: below this, starting a worker costs more than the task (a study of
+#: one task runs in the calling process).
+MIN_CHUNK_VOYAGES = 1_500
 
 
 def load_study(path: Path | str) -> StudyConfig:
@@ -528,7 +531,7 @@ def _parallel_results(
             progress(int(res.slots.size))
         return res
 
-    if n_jobs == 1 and backend != "dask":
+    if (n_jobs == 1 or len(tasks) == 1) and backend != "dask":
         for unit_ids, slots in tasks:
             yield tick(_run_task(study, unit_ids, slots, tables))
         return
@@ -594,8 +597,9 @@ def run_study(
         Tables to use instead of the ship's shipped/cached tables (tests, what-if studies).
     chunk_voyages : int, optional
         Largest number of voyages per task (voyages of all units are marched together); default
-        the study's voyages split evenly over the workers, at most :data:`MAX_CHUNK_VOYAGES`.
-        Affects speed and memory, never the results.
+        the study's voyages split evenly over the workers, at least :data:`MIN_CHUNK_VOYAGES`
+        and at most :data:`MAX_CHUNK_VOYAGES`. A single task runs in this process. Affects speed
+        and memory, never the results.
     out_dir : path, optional
         If given, checked for writability before any work and the tables are written there.
     connect_timeout_s : float
@@ -630,7 +634,7 @@ def run_study(
     total = len(units) * study.n_voyages
     if chunk_voyages is None:  # one batch per worker: the widest vectorisation
         workers = max(1, n_jobs if n_jobs > 0 else (os.cpu_count() or 1))
-        chunk_voyages = min(MAX_CHUNK_VOYAGES, -(-total // workers))
+        chunk_voyages = min(MAX_CHUNK_VOYAGES, max(MIN_CHUNK_VOYAGES, -(-total // workers)))
     tasks = _chunks(len(units), study.n_voyages, chunk_voyages)
     stream = _parallel_results(
         tasks, study, tables, n_jobs, backend, scheduler, progress, connect_timeout_s

@@ -127,7 +127,15 @@ def _load(study_file: Path, n_voyages, seed, hindcast, brake_power_kw, sets=None
     )
 
 
-def _run(study, out: Path, jobs: int, backend: str, scheduler: str | None, progress: bool):
+def _run(
+    study,
+    out: Path,
+    jobs: int,
+    backend: str,
+    scheduler: str | None,
+    progress: bool,
+    chunk: int | None = None,
+):
     from .. import study as api
     from ..output import check_output_dir
 
@@ -135,7 +143,14 @@ def _run(study, out: Path, jobs: int, backend: str, scheduler: str | None, progr
     units = api.study_units(study)
     bar = _Progress(len(units) * study.n_voyages, progress)
     try:
-        res = api.run_study(study, n_jobs=jobs, backend=backend, scheduler=scheduler, progress=bar)
+        res = api.run_study(
+            study,
+            n_jobs=jobs,
+            backend=backend,
+            scheduler=scheduler,
+            progress=bar,
+            chunk_voyages=chunk,
+        )
     finally:
         bar.close()
     res.write(out)
@@ -174,6 +189,9 @@ def register(app: typer.Typer) -> None:
             None, "--scheduler", help="Dask scheduler address, e.g. tcp://10.0.0.5:8786."
         ),
         progress: bool = typer.Option(True, "--progress/--no-progress", help="Progress bar."),
+        chunk_voyages: int = typer.Option(
+            None, "--chunk-voyages", min=1, help="Voyages per task (speed/memory, not results)."
+        ),
         fmt: TableFormat = typer.Option(TableFormat.table, "--format", help="Summary format."),
     ) -> None:
         """Simulate a route study and write voyages/histograms/summary/convergence Parquet.
@@ -182,7 +200,7 @@ def register(app: typer.Typer) -> None:
         """
         study = _load(study_file, n_voyages, seed, hindcast, brake_power_kw)
         out = out or Path("results") / study.name
-        res = _run(study, out, jobs, backend, scheduler, progress)
+        res = _run(study, out, jobs, backend, scheduler, progress, chunk_voyages)
         emit(_shown(res.summary), fmt)
         typer.echo(f"wrote {out}/ (voyages, histograms, summary, convergence)", err=True)
 

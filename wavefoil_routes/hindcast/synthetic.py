@@ -529,9 +529,10 @@ def write_sample(out_dir: str | os.PathLike, cfg: SynthConfig = SynthConfig()) -
         The files written.
     """
     ds = _to_era5_layout(synthesize(cfg))
+    t0, t1 = (pd.Timestamp(x).strftime("%Y-%m-%dT%H:%M") for x in (cfg.start, cfg.end))
     ds.attrs["history"] = (
-        f"wavefoil-routes {__version__} hindcast synth --seed {cfg.seed} --start {cfg.start} "
-        f"--end {cfg.end} --grid-deg {cfg.grid_deg:g} --step-h {cfg.step_h:g}"
+        f"wavefoil-routes {__version__} hindcast synth --seed {cfg.seed} --start {t0} "
+        f"--end {t1} --grid-deg {cfg.grid_deg:g} --step-h {cfg.step_h:g}"
     )
     out = Path(out_dir)
     paths = []

@@ -375,7 +375,11 @@ def check_study(study: StudyConfig, tables: Any = None) -> dict[str, Any]:
 
 
 def _run_task(
-    study: StudyConfig, unit_ids: np.ndarray, slots: np.ndarray, tables: Any = None
+    study: StudyConfig,
+    unit_ids: np.ndarray,
+    slots: np.ndarray,
+    tables: Any = None,
+    progress: Callable[[int], None] | None = None,
 ) -> UnitResult:
     """One chunk of (unit, slot) voyages of a study, marched together (runs in a worker)."""
     ctx = _context(study)
@@ -401,6 +405,7 @@ def _run_task(
         window_start_s=_epoch_s(study.window.start),
         window_end_s=_epoch_s(study.window.end),
         unit_label=[u.label for u in units],
+        progress=progress,
     )
     return res
 
@@ -532,8 +537,8 @@ def _parallel_results(
         return res
 
     if (n_jobs == 1 or len(tasks) == 1) and backend != "dask":
-        for unit_ids, slots in tasks:
-            yield tick(_run_task(study, unit_ids, slots, tables))
+        for unit_ids, slots in tasks:  # in this process: progress after every round of draws
+            yield _run_task(study, unit_ids, slots, tables, progress)
         return
 
     import joblib

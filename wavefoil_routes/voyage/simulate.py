@@ -790,6 +790,7 @@ def simulate_lanes(
     window_start_s: float,
     window_end_s: float,
     unit_label: Sequence[str] | None = None,
+    progress: Callable[[int], None] | None = None,
 ) -> UnitResult:
     """Complete voyages for (unit, slot) pairs of several units, redrawing every aborted one.
 
@@ -821,6 +822,8 @@ def simulate_lanes(
         Window of start times, seconds since the Unix epoch. [s]
     unit_label : sequence of str, optional
         Names of the units in error messages.
+    progress : callable, optional
+        Called after each round of draws with the number of voyages it completed.
 
     Returns
     -------
@@ -882,6 +885,8 @@ def simulate_lanes(
         out_em[:, done] = batch.emerged_s[:, ok]
         pending = pending[~ok]
         attempt[pending] += 1
+        if progress is not None:
+            progress(int(done.size))
     return UnitResult(
         slots=slots,
         attempt=attempt,

@@ -9,11 +9,12 @@ Axes (conventions of the project): ``x`` forward from the LCG (= LCB) on the cal
 ``y`` to port, ``z`` up. Foil ``0`` is the port foil, foil ``1`` the starboard one.
 
 Root position. The route study gives only the longitudinal position of the quarter chord
-(94.448 m forward of the AP). Unless ``root_depth_m`` is set, the root is put 1.5 m above the
-keel (``root_depth = T - 1.5 m``, 4.5 m for the case vessel), so that the tip, 8.5 sin 6 deg =
-0.89 m lower, stays 0.6 m above the baseline, inside the ship's depth envelope where the
-retraction boxes of Fig. 1 sit. Unless ``root_offset_m`` is set, the root is at the hull surface:
-the generated hull's half-breadth at that station and depth.
+(94.448 m forward of the AP). Unless ``root_depth_m`` is set, the root is put
+``max(1.5 m, span sin(slope) + 0.6 m)`` above the keel: 1.5 m for the case vessel (root depth
+4.5 m), whose tip, 8.5 sin 6 deg = 0.89 m lower, then stays 0.6 m above the baseline, inside the
+ship's depth envelope where the retraction boxes of Fig. 1 sit; for steeper or longer foils the
+root is raised so that the tip keeps 0.6 m above the baseline. Unless ``root_offset_m`` is set,
+the root is at the hull surface: the generated hull's half-breadth at that station and depth.
 """
 
 from __future__ import annotations
@@ -26,10 +27,17 @@ from numpy.typing import NDArray
 from ..config import ShipConfig
 from ..errors import NotImplementedPhysicsError, UserInputError
 
-__all__ = ["FoilSections", "foil_sections", "DEFAULT_ROOT_HEIGHT_ABOVE_KEEL_M"]
+__all__ = [
+    "FoilSections",
+    "foil_sections",
+    "DEFAULT_ROOT_HEIGHT_ABOVE_KEEL_M",
+    "DEFAULT_TIP_CLEARANCE_M",
+]
 
 #: Height of the root quarter chord above the keel when ``root_depth_m`` is not given. [m]
 DEFAULT_ROOT_HEIGHT_ABOVE_KEEL_M = 1.5
+#: Clearance of the foil tip above the baseline kept by the default root depth. [m]
+DEFAULT_TIP_CLEARANCE_M = 0.6
 
 
 @dataclass(frozen=True)
@@ -88,9 +96,12 @@ def foil_sections(ship: ShipConfig) -> FoilSections:
         )
     hull = hull_from_config(ship.hull, ship.name)
     t = ship.hull.draught_m
-    root_depth = (
-        fc.root_depth_m if fc.root_depth_m is not None else t - DEFAULT_ROOT_HEIGHT_ABOVE_KEEL_M
-    )
+    gam = np.deg2rad(fc.span_slope_deg)
+    if fc.root_depth_m is not None:
+        root_depth = fc.root_depth_m
+    else:
+        drop = fc.span_m * max(np.sin(gam), 0.0)
+        root_depth = t - max(DEFAULT_ROOT_HEIGHT_ABOVE_KEEL_M, drop + DEFAULT_TIP_CLEARANCE_M)
     x_root = fc.x_quarter_chord_from_ap_m + hull.x_ap_m
     if not hull.x_m[0] <= x_root <= hull.x_m[-1]:
         raise UserInputError(
@@ -101,7 +112,6 @@ def foil_sections(ship: ShipConfig) -> FoilSections:
         if fc.root_offset_m is not None
         else hull.half_breadth_at(x_root, root_depth)
     )
-    gam = np.deg2rad(fc.span_slope_deg)
     tip_depth = root_depth + fc.span_m * np.sin(gam)
     if root_depth <= 0:
         raise UserInputError(f"foils.root_depth_m = {root_depth} m: the root must be submerged")

@@ -244,6 +244,21 @@ def test_reverse_flow_and_wrap_are_continuous():
     assert np.all(np.abs(np.diff(out.cc[:, 0])) < 0.02)
 
 
+def test_vanishing_speed_is_finite_and_force_vanishes():
+    """Inflow speed falling to zero (a foil at zero ship speed between wave orbits): the
+    coefficients stay finite and the section force U^2 c cn goes to zero with U (forces scale
+    with U^2; the apparent-mass part with dw/dt, which is zero at the speed minima)."""
+    t = np.arange(3000) * 0.02
+    alpha = 1.2 * np.sin(0.6 * t)
+    u = 0.5 * (1 + np.sin(0.6 * t + 1.0)) ** 2
+    q = 0.1 * np.cos(0.6 * t)
+    out = leishman_beddoes(alpha, u, 0.02, 2.65, SEC, 6.54, pitch_rate_rad_s=q)
+    assert np.all(np.isfinite(out.cn)) and np.all(np.isfinite(out.cc))
+    f = u**2 * 2.65 * np.abs(out.cn[:, 0])
+    slow = u < 1e-3
+    assert slow.any() and np.all(f[slow] < 1e-3)
+
+
 def test_bad_input():
     """Bad inputs are one-line user errors naming the variable; cambered tables are refused."""
     with pytest.raises(UserInputError, match="speed_m_s"):

@@ -157,6 +157,41 @@ def fig_finite_span():
     fig.savefig(HERE / "foil_finite_span.png", dpi=110)
 
 
+def fig_irregular():
+    """An irregular angle-of-attack record (40 random-phase components, std 14 deg), the two
+    models' chordwise force per unit span, like Figs. 10-13 of the route study."""
+    from wavefoil_routes.foil import quasi_static
+
+    rng = np.random.default_rng(5)
+    c, u, dt = 2.65, 4.6, 0.02
+    t = np.arange(0, 600, dt)
+    om = rng.uniform(0.5, 1.4, 40)
+    ph = rng.uniform(0, 2 * np.pi, 40)
+    amp = np.deg2rad(14.0) * np.sqrt(2 / 40)
+    al = (amp * np.sin(om[None, :] * t[:, None] + ph)).sum(axis=1)
+    lb = leishman_beddoes(al, u, dt, c, "naca0015", 6.54)
+    qs = quasi_static(al, u, "naca0015", 6.54)
+    f = 0.5 * 1025.0 * u**2 * c / 1e3  # kN per m of span per unit cc
+    print(
+        f"irregular record: mean F_C per m span, L-B {f * lb.cc.mean():.2f} kN/m, "
+        f"quasi-static {f * qs.cc.mean():.2f} kN/m"
+    )
+    sel = (t > 300) & (t < 360)
+    fig, ax = plt.subplots(2, 1, figsize=(10, 5.5), sharex=True)
+    ax[0].plot(t[sel], np.rad2deg(al[sel]), "k")
+    ax[0].set_ylabel("alpha [deg]")
+    ax[1].plot(t[sel], f * qs.cc[sel], "b", lw=0.8, label="quasi-static")
+    ax[1].plot(t[sel], f * lb.cc[sel, 0], "r", lw=0.8, label="Leishman-Beddoes")
+    ax[1].set_ylabel("F_C per m span [kN/m]")
+    ax[1].set_xlabel("t [s]")
+    ax[1].legend()
+    for x in ax:
+        x.grid(alpha=0.3)
+    fig.suptitle("Irregular record, U 4.6 m/s, c 2.65 m, A 6.54 (section chordwise force)")
+    fig.tight_layout()
+    fig.savefig(HERE / "foil_irregular_record.png", dpi=110)
+
+
 def glasgow_csv(path: Path) -> Path:
     st = pd.read_csv(DYN / "NACA0015_GU05000051_static_quasi_steady_sweep_0_to_25_deg.csv",
                      comment="#")  # fmt: skip
@@ -260,5 +295,6 @@ if __name__ == "__main__":
     fig_static()
     fig_finite_span()
     fig_attached()
+    fig_irregular()
     with tempfile.TemporaryDirectory() as d:
         fig_glasgow(Path(d))

@@ -182,7 +182,7 @@ def register(app: typer.Typer) -> None:
             None, "--hindcast", help="Hindcast files or globs replacing the study's: a.nc b.nc"
         ),
         brake_power_kw: list[float] = typer.Option(
-            None, "--brake-power-kw", help="Brake powers without foils [kW]: 686 1225 2150"
+            None, "--brake-power-kw", help="Brake powers without foils, kW: 686 1225 2150"
         ),
         backend: str = typer.Option("loky", "--backend", help="loky (local) or dask (cluster)."),
         scheduler: str = typer.Option(
@@ -208,7 +208,9 @@ def register(app: typer.Typer) -> None:
     def sweep(
         study_file: Path = typer.Argument(..., metavar="STUDY.yaml", help="Study config."),
         brake_power_kw: list[float] = typer.Option(
-            None, "--brake-power-kw", help="Brake powers replacing the study's list [kW]."
+            None,
+            "--brake-power-kw",
+            help="Brake powers replacing the study's list, kW: 686 1225 2150 3724",
         ),
         sets: list[str] = typer.Option(
             None,

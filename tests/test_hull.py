@@ -146,3 +146,27 @@ def test_read_offsets_errors(tmp_path):
         read_offsets(p)
     with pytest.raises(UserInputError, match="not found"):
         read_offsets(tmp_path / "nope.csv")
+
+
+def test_offsets_file_in_ship_config(tmp_path, configs):
+    """A ship config naming an offsets CSV (relative path) gets its hull from the file: a box
+    barge 100 x 20 x 5 m has V = 10000 m3 and Awp = 2000 m2."""
+    import yaml
+
+    xs = np.linspace(0, 100, 41)
+    zs = np.linspace(0, 6, 7)
+    x, z = np.meshgrid(xs, zs, indexing="ij")
+    pd.DataFrame({"x_m": x.ravel(), "z_m": z.ravel(), "half_breadth_m": 10.0}).to_csv(
+        tmp_path / "barge.csv", index=False
+    )
+    data = yaml.safe_load((configs / "ship" / "general_cargo.yaml").read_text())
+    data["hull"].update(
+        lpp_m=100.0, lwl_m=100.0, beam_m=20.0, draught_m=5.0, offsets_file="barge.csv"
+    )
+    data.pop("foils")
+    path = tmp_path / "barge.yaml"
+    path.write_text(yaml.safe_dump(data))
+    ship = load_ship(path)
+    hs = hydrostatics(hull_from_config(ship.hull, ship.name))
+    assert hs["volume_m3"] == pytest.approx(10000.0, rel=1e-9)
+    assert hs["waterplane_area_m2"] == pytest.approx(2000.0, rel=1e-9)

@@ -192,7 +192,8 @@ def parametric_hull(
     With ``xi`` in [0, 1] along the waterline from its aft end and the maximum section at
     ``xi_m``, the sectional-area curve is ``A/A_M = 1 - |t|**n_a`` aft and ``1 - |t|**n_f``
     forward, ``t = (xi - xi_m)/xi_m`` or ``(xi - xi_m)/(1 - xi_m)``; ``n_a``, ``n_f`` and
-    ``xi_m`` solve CP, the LCB and the same exponent ratio as the waterline. The waterline is
+    ``xi_m`` solve CP, the LCB and ``ln(n_a/n_f) = ln(m_a/m_f)/4`` (the sectional-area curve is
+    a quarter as asymmetric, in log exponent, as the waterline). The waterline is
     ``b/b_M = 1 - |t|**m`` with ``m/(m+1)`` the fore- and aft-body waterline coefficients.
     """
     if not 0.3 < cb <= cm <= 1.0:

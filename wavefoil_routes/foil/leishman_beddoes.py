@@ -481,6 +481,8 @@ def _lb_block(
     nstat = stat.shape[1]
     pi = np.pi
     inv_dt = 1.0 / dt
+    two_over_st = 2.0 / St
+    inv_chord = 1.0 / chord[b0:b1]
     hb1 = 0.5 * b1c
     hb2 = 0.5 * b2c
     hinv_tp = 0.5 / Tp
@@ -491,7 +493,7 @@ def _lb_block(
     for n in range(nt):
         for b in range(b0, b1):
             c = chord[b]
-            inv_c = 1.0 / c
+            inv_c = inv_chord[b - b0]
             if has_wet and not wet[n, b]:
                 st[_FRESH, b] = 1.0
                 if mode == 0:
@@ -536,7 +538,7 @@ def _lb_block(
                 st[_DR, b] = 0.0
                 st[_CNV, b] = 0.0
                 st[_TAU, b] = 0.0
-            ds = 2.0 * u * dt * inv_c
+            ds = (2.0 * dt) * u * inv_c
             da = ac - st[_AC, b]
             # attached flow, circulatory
             h1 = _expm(hb1 * ds)
@@ -602,7 +604,7 @@ def _lb_block(
                 st[_CV, b] = cv
             if sep:
                 tau += ds
-                if tau > Tvl + 2.0 * (1.0 - fpp) / St:
+                if tau > Tvl + two_over_st * (1.0 - fpp):
                     tau = 0.0
             elif tau > 0.0 and tau < Tvl:
                 tau += ds

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import dataclasses
 import os
+import threading
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -522,7 +523,7 @@ def read_results(out_dir: Path | str) -> StudyResults:
 
 
 def _parallel_results(
-    tasks: list[tuple[Unit, np.ndarray]],
+    tasks: list[tuple[np.ndarray, np.ndarray]],
     study: StudyConfig,
     tables: Any,
     n_jobs: int,
@@ -566,8 +567,34 @@ def _parallel_results(
         finally:
             client.close()
         return
-    for r in joblib.Parallel(n_jobs=n_jobs, backend=backend, return_as="generator")(calls):
-        yield tick(r)
+    # Local processes: this process, whose hindcast and tables are already open, computes every
+    # n-th task itself while n - 1 workers compute the others.
+    n = (os.cpu_count() or 1) if n_jobs < 1 else n_jobs
+    mine = tasks[::n]
+    theirs = [t for i, t in enumerate(tasks) if i % n]
+    calls = [joblib.delayed(_run_task)(study, u, s, tables) for u, s in theirs]
+    box: dict[str, Any] = {"results": [], "error": None}
+
+    def pool() -> None:
+        try:
+            par = joblib.Parallel(n_jobs=max(1, n - 1), backend=backend, return_as="generator")
+            for r in par(calls):
+                box["results"].append(tick(r))
+        except BaseException as exc:  # re-raised in the calling thread
+            box["error"] = exc
+
+    worker = threading.Thread(target=pool, name="wavefoil-routes-pool", daemon=True)
+    if calls:
+        worker.start()
+    try:
+        for unit_ids, slots in mine:
+            yield _run_task(study, unit_ids, slots, tables, progress)
+    finally:
+        if calls:
+            worker.join()
+    if box["error"] is not None:
+        raise box["error"]
+    yield from box["results"]
 
 
 def run_study(

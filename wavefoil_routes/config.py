@@ -430,6 +430,9 @@ class TablesConfig(StrictModel):
         150.0, ge=10, le=5000, description="Record length per sea state in peak periods [-]"
     )
     record_min_s: float = Field(600.0, ge=0, le=36000, description="Shortest record [s]")
+    n_realisations: int = Field(
+        1, ge=1, le=200, description="Independent realisations the record is split into [-]"
+    )
     max_step_s: float = Field(0.3, gt=0, le=1.0, description="Largest time step [s]")
     max_semichords_per_step: float = Field(
         2.0, gt=0, le=4.0, description="Largest step in semichord time 2 U dt / c [-]"

@@ -16,6 +16,10 @@ chunk to chunk); model 1, which has no memory, is evaluated inside the kinematic
   of all sections [rad];
 * ``heave_std_m``, ``pitch_std_rad``: standard deviation of the ship's heave and pitch [m, rad].
 
+Realisations: the record may be split into ``n_realisations`` independent realisations (children
+``SeedSequence.spawn`` of the sea state's seed), each starting the dynamic-stall state afresh;
+the default is one.
+
 Time base of a case (deterministic in the case's values, so any sub-grid reproduces it):
 ``dt = min(max_step_s, T_e / steps_per_encounter_period, max_semichords_per_step c_min /
 (2 (U + 2 m/s)))`` with ``T_e`` the shortest encounter period of the components up to 2.5
@@ -140,18 +144,9 @@ def case_thrust(
     mirror = settings.spreading_s is None and abs(np.sin(beta0)) < 1e-9
     g = geom.take(np.flatnonzero(geom.y_m > 0), 2.0) if mirror else geom
 
-    seed = sea_state_seed(settings.seed, tp_s, beta0, speed_m_s)
-    comps = pm_components(
-        1.0, tp_s, [seed], settings.n_components, settings.omega_lo_frac,
-        settings.omega_hi_frac, settings.spreading_s,
-    )  # fmt: skip
-    omega, amp, phase = comps.omega[0], comps.amplitude[0], comps.phase[0]
-    beta = beta0 + comps.dtheta[0]
-    h3, h5 = rao(omega, fold_heading(beta))
-    omega_e, coef = unit_coefficients(omega, amp, phase, beta, speed_m_s, h3, h5, g)
-
     dt, n_steps = time_base(tp_s, beta0, speed_m_s, float(g.chord_m.min()), settings)
-    gen = UnitSeriesGenerator(omega_e, coef, dt, min(CHUNK_STEPS, n_steps))
+    n_real = settings.n_realisations
+    steps_each = int(math.ceil(n_steps / n_real))
     ns, nh = g.size, hs.size
     nb = ns * nh
     chord = np.tile(g.chord_m, nh)
@@ -165,26 +160,38 @@ def case_thrust(
     if run_qs:
         cn_t, cc_t = _qs_table(foil.section, g.aspect_ratio, foil.reynolds_number)
         qs = (cn_t, cc_t, np.zeros((nb, 2)))
+    lb_stats = None
     if run_lb:
         from ..foil.leishman_beddoes import LBState, leishman_beddoes_stats
-
-        lb_state, lb_stats = LBState.new(nb), None
     ship_sq = np.zeros(2)
-    n0 = 0
-    while n0 < n_steps:
-        n = min(CHUNK_STEPS, n_steps - n0)
-        series = gen.chunk_at(n0, n)
-        ship_sq += np.sum(series[:, -3:-1] ** 2, axis=0)
-        alpha, uin, qrate, wet = inflow(
-            series, hs, speed_m_s, g, settings.emergence_depth_m, acc, dry, qs
-        )
-        if run_lb:
-            lb_stats = leishman_beddoes_stats(
-                alpha, uin, dt, chord, section=foil.section, aspect_ratio=g.aspect_ratio,
-                submerged=wet, pitch_rate_rad_s=qrate, constants=foil.constants,
-                state=lb_state, stats=lb_stats, reynolds_number=foil.reynolds_number,
-            )  # fmt: skip
-        n0 += n
+    seeds = sea_state_seed(settings.seed, tp_s, beta0, speed_m_s).spawn(n_real)
+    comps = pm_components(
+        1.0, tp_s, seeds, settings.n_components, settings.omega_lo_frac,
+        settings.omega_hi_frac, settings.spreading_s,
+    )  # fmt: skip
+    for r in range(n_real):
+        omega, amp, phase = comps.omega[r], comps.amplitude[r], comps.phase[r]
+        beta = beta0 + comps.dtheta[r]
+        h3, h5 = rao(omega, fold_heading(beta))
+        omega_e, coef = unit_coefficients(omega, amp, phase, beta, speed_m_s, h3, h5, g)
+        gen = UnitSeriesGenerator(omega_e, coef, dt, min(CHUNK_STEPS, steps_each))
+        lb_state = LBState.new(nb) if run_lb else None  # each realisation starts afresh
+        n0 = 0
+        while n0 < steps_each:
+            n = min(CHUNK_STEPS, steps_each - n0)
+            series = gen.chunk_at(n0, n)
+            ship_sq += np.sum(series[:, -3:-1] ** 2, axis=0)
+            alpha, uin, qrate, wet = inflow(
+                series, hs, speed_m_s, g, settings.emergence_depth_m, acc, dry, qs
+            )
+            if run_lb:
+                lb_stats = leishman_beddoes_stats(
+                    alpha, uin, dt, chord, section=foil.section, aspect_ratio=g.aspect_ratio,
+                    submerged=wet, pitch_rate_rad_s=qrate, constants=foil.constants,
+                    state=lb_state, stats=lb_stats, reynolds_number=foil.reynolds_number,
+                )  # fmt: skip
+            n0 += n
+    n_steps = steps_each * n_real
 
     means = {}
     if run_lb:

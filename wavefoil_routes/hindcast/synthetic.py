@@ -9,7 +9,7 @@ generates one that reproduces what is known about the wave climate there
   along-route structure of the annual mean;
 * the frequency of Hs > 6 m (Route B: 0.5-1 % of the time, from the ERA5 point series off NW
   Iberia scaled to Route B; Route A: of order 10 %, WASA west of Ireland) through the spread of
-  the Hs distribution; P(Hs > 8 m) follows from that shape (Route B: about 0.02 %, within the
+  the Hs distribution; P(Hs > 8 m) follows from that shape (Route B: about 0.04 %, within the
   "<= 0.1 %" that CLIMATE.md suggests; Route A: about 1.5 %, no published figure to check);
 * the mean Tp for given Hs (ERA5, NW Iberia, joint Hs-pp1d table), with a log-normal scatter
   that narrows as Hs grows, and a steepness limit Hs / L_p <= 1/13;
@@ -93,8 +93,13 @@ TP_GIVEN_HS = (
     (9.3, 10.4, 11.9, 13.3, 14.2, 14.9, 15.3, 15.6),
 )
 
-#: Targets of the fraction of time with Hs > 6 m, per route (CLIMATE.md section 3).
-P_HS_ABOVE_6M = {"A": 0.07, "B": 0.0075}
+#: Targets of the fraction of time with Hs > 6 m, per route (CLIMATE.md section 3). Route A:
+#: "of order 10 %" (WASA, west of Ireland, a windier area); the NW Iberia distribution's shape
+#: scaled to Route A's annual mean implies about 6 %: 7 % lies between. Route B: the range is
+#: 0.5-1 %; the top of it is nearest to the NW Iberia series scaled by 1.17 (about 2 %).
+#: The realised fractions are a little lower (6.7 % and 0.74 %): the log-sd is set on the smooth
+#: seasonal means, before the monthly rescaling and the bend of the tail.
+P_HS_ABOVE_6M = {"A": 0.07, "B": 0.009}
 
 
 @dataclass(frozen=True)

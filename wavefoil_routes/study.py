@@ -538,7 +538,7 @@ def _parallel_results(
         return res
 
     if (n_jobs == 1 or len(tasks) == 1) and backend != "dask":
-        for unit_ids, slots in tasks:  # in this process: progress after every round of draws
+        for unit_ids, slots in tasks:  # in this process: progress as voyages arrive
             yield _run_task(study, unit_ids, slots, tables, progress)
         return
 

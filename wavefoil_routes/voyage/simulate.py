@@ -532,6 +532,8 @@ def march(
     rules: VoyageRules,
     variants: Sequence[FoilVariant],
     route_index: ArrayLike | None = None,
+    redraw: Callable[[np.ndarray], np.ndarray] | None = None,
+    on_arrival: Callable[[int], None] | None = None,
 ) -> VoyageBatch:
     """March a batch of voyages along their routes once, each at its constant brake power.
 
@@ -558,12 +560,18 @@ def march(
         Foil models evaluated on the same voyages (they share the ship without foils).
     route_index : array_like of int, optional
         Route of each voyage, shape (n,), indexing ``route``; default all the first.
+    redraw : callable, optional
+        ``redraw(i)`` -> new start times [s] for the voyages ``i`` (indices into the batch) that
+        were just aborted; they restart from the beginning of the route at once, in the same
+        batch. Without it, aborted voyages stop and are flagged in ``aborted``.
+    on_arrival : callable, optional
+        Called with the number of voyages that arrived in each time step.
 
     Returns
     -------
     VoyageBatch
     """
-    start = np.atleast_1d(np.asarray(start_s, dtype=float))
+    start = np.array(np.atleast_1d(np.asarray(start_s, dtype=float)), dtype=float)
     n, nv = start.size, len(variants)
     if nv == 0:
         raise ValueError("march needs at least one foil variant")
@@ -609,8 +617,20 @@ def march(
         bad = ~(np.isfinite(hs) & np.isfinite(tp)) | (hs > rules.abort_hs_m)
         bad |= (tp < tp_lo) | (tp > tp_hi)
         if bad.any():
-            aborted[idx[bad]] = True
-            active[idx[bad]] = False
+            lanes = idx[bad]
+            if redraw is None:
+                aborted[lanes] = True
+                active[lanes] = False
+            else:  # restart these voyages with new start times (sampled from the next step)
+                new = np.asarray(redraw(lanes), dtype=float)
+                start[lanes] = new
+                t[lanes] = new
+                s[lanes] = 0.0
+                e_nf[lanes] = 0.0
+                e_f[:, lanes] = 0.0
+                t_ret[:, lanes] = 0.0
+                t_em[:, lanes] = 0.0
+                t_limit[lanes] = np.inf
             ok = ~bad
             if not ok.any():
                 continue
@@ -671,6 +691,8 @@ def march(
         t[idx] += dt
         n_steps[idx] += 1
         active[idx[last]] = False
+        if on_arrival is not None and last.any():
+            on_arrival(int(last.sum()))
         late = active & (t - start > t_limit)
         if late.any():
             j = int(np.flatnonzero(late)[0])
@@ -794,10 +816,10 @@ def simulate_lanes(
 ) -> UnitResult:
     """Complete voyages for (unit, slot) pairs of several units, redrawing every aborted one.
 
-    All voyages are marched together (one :func:`march` per round of draws). Every slot first
-    draws attempt 0; the slots whose voyage was aborted draw again with attempt 1, and so on. A
-    slot's result depends only on (seed, its unit's key, slot) and the models, never on the
-    other voyages in the call.
+    All voyages are marched together in one :func:`march`. Every slot first draws attempt 0; a
+    slot whose voyage is aborted draws again with attempt 1 and restarts at once in the same
+    batch, and so on. A slot's result depends only on (seed, its unit's key, slot) and the
+    models, never on the other voyages in the call.
 
     Parameters
     ----------
@@ -823,7 +845,7 @@ def simulate_lanes(
     unit_label : sequence of str, optional
         Names of the units in error messages.
     progress : callable, optional
-        Called after each round of draws with the number of voyages it completed.
+        Called with the number of voyages that arrived, after every time step with arrivals.
 
     Returns
     -------
@@ -835,58 +857,52 @@ def simulate_lanes(
     u_power = np.atleast_1d(np.asarray(unit_power_w, dtype=float))
     u_key = [int(k) for k in np.atleast_1d(np.asarray(unit_key, dtype=object))]
     u_max = np.atleast_1d(np.asarray(unit_max_draws, dtype=np.int64))
-    n, nv, nu = slots.size, len(variants), u_route.size
+    n, nu = slots.size, u_route.size
     attempt = np.zeros(n, dtype=np.int64)
-    out_start = np.zeros(n)
-    out_dur = np.zeros(n)
-    out_dist = np.zeros(n)
-    out_enf = np.zeros(n)
-    out_ef = np.zeros((nv, n))
-    out_ret = np.zeros((nv, n))
-    out_em = np.zeros((nv, n))
-    pending = np.arange(n)
     draws = np.zeros(nu, dtype=np.int64)
-    n_steps = 0
-    while pending.size:
-        want = draws + np.bincount(lane_unit[pending], minlength=nu)
+
+    def draw(lanes: np.ndarray) -> np.ndarray:
+        """Start times of the next draw of these lanes, within each unit's draw limit."""
+        nonlocal draws
+        want = draws + np.bincount(lane_unit[lanes], minlength=nu)
         over = np.flatnonzero(want > u_max)
         if over.size:
             u = int(over[0])
-            left = int(np.sum(lane_unit[pending] == u))
             label = unit_label[u] if unit_label is not None else f"unit {u}"
             raise ModelError(
-                f"{label}: {draws[u]} draws left {left} voyages incomplete (limit n_voyages x "
+                f"{label}: {draws[u]} draws without completing its voyages (limit n_voyages x "
                 f"max_attempts_factor = {u_max[u]} draws); the hindcast meets Hs > "
                 f"{rules.abort_hs_m} m or Tp outside {rules.tp_range_s[0]}-"
                 f"{rules.tp_range_s[1]} s too often on this route"
             )
-        pu = lane_unit[pending]
-        starts = np.empty(pending.size)
-        for u in np.unique(pu):
-            sel = pu == u
-            starts[sel] = draw_start_times(
-                seed, u_key[u], slots[pending[sel]], attempt[pending[sel]],
+        draws = want
+        lu = lane_unit[lanes]
+        out = np.empty(lanes.size)
+        for u in np.unique(lu):
+            sel = lu == u
+            out[sel] = draw_start_times(
+                seed, u_key[u], slots[lanes[sel]], attempt[lanes[sel]],
                 window_start_s, window_end_s,
             )  # fmt: skip
-        batch = march(
-            routes, sample, physics, tables, u_power[pu], starts, rules, variants,
-            route_index=u_route[pu],
-        )  # fmt: skip
-        draws = want
-        n_steps += int(batch.n_steps.sum())
-        ok = ~batch.aborted
-        done = pending[ok]
-        out_start[done] = batch.start_s[ok]
-        out_dur[done] = batch.duration_s[ok]
-        out_dist[done] = batch.distance_m[ok]
-        out_enf[done] = batch.energy_no_foils_j[ok]
-        out_ef[:, done] = batch.energy_foils_j[:, ok]
-        out_ret[:, done] = batch.retracted_s[:, ok]
-        out_em[:, done] = batch.emerged_s[:, ok]
-        pending = pending[~ok]
-        attempt[pending] += 1
-        if progress is not None:
-            progress(int(done.size))
+        return out
+
+    def redraw(lanes: np.ndarray) -> np.ndarray:
+        attempt[lanes] += 1
+        return draw(lanes)
+
+    everyone = np.arange(n)
+    batch = march(
+        routes, sample, physics, tables, u_power[lane_unit], draw(everyone), rules, variants,
+        route_index=u_route[lane_unit], redraw=redraw, on_arrival=progress,
+    )  # fmt: skip
+    n_steps = int(batch.n_steps.sum())
+    out_start = batch.start_s
+    out_dur = batch.duration_s
+    out_dist = batch.distance_m
+    out_enf = batch.energy_no_foils_j
+    out_ef = batch.energy_foils_j
+    out_ret = batch.retracted_s
+    out_em = batch.emerged_s
     return UnitResult(
         slots=slots,
         attempt=attempt,

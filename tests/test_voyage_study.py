@@ -347,3 +347,14 @@ def test_wave_direction_convention_end_to_end(tmp_path):
     # The course turns along the geodesic; the mean heading gives the speed to ~0.05 kn.
     assert speeds["north"] == pytest.approx(v_head / KNOT, abs=0.05)
     assert speeds["south"] == pytest.approx(v_follow / KNOT, abs=0.05)
+
+
+def test_tables_not_covering_the_abort_limit_fail_before_sailing(calm_hindcast, tmp_path):
+    """A study that may sail in Hs up to 8 m needs tables up to 8 m: a clear ConfigError."""
+    from wavefoil_routes.errors import ConfigError
+
+    tabs = constant_tables()
+    small = PerformanceTables(tabs.ds.assign_coords(hs_m=[0.0, 6.0]), "small tables")
+    study = load_study(write_study(tmp_path, calm_hindcast, routes=(("B", ["forward"]),)))
+    with pytest.raises(ConfigError, match="hs_m covers 0-6 m.*abort_hs_m"):
+        run_study(study, tables=small)

@@ -315,6 +315,27 @@ def _calm_speed(physics: ShipPhysics, brake_power_w: float) -> float:
     return float(v[0])
 
 
+def _check_table_ranges(study: StudyConfig, tables: Any) -> None:
+    """The tables must cover every sea state a voyage can sail in (Hs up to the abort limit,
+    the whole Tp range), or the run would stop half-way on a look-up outside the grid."""
+    ds = getattr(tables, "ds", None)
+    if ds is None:
+        return
+    src = _tables_source(tables)
+    for coord, lo, hi, key, unit in (
+        ("hs_m", 0.0, study.abort_hs_m, "abort_hs_m", "m"),
+        ("tp_s", study.tp_range_s[0], study.tp_range_s[1], "tp_range_s", "s"),
+    ):
+        if coord not in ds.coords:
+            continue
+        nodes = np.asarray(ds[coord].values, dtype=float)
+        if nodes.min() > lo + 1e-9 or nodes.max() < hi - 1e-9:
+            raise ConfigError(
+                f"{src}: {coord} covers {nodes.min():g}-{nodes.max():g} {unit}, but the study "
+                f"sails in {lo:g}-{hi:g} {unit} ({key}); rebuild the tables or change {key}"
+            )
+
+
 def check_study(study: StudyConfig, tables: Any = None) -> dict[str, Any]:
     """Check that a study can run before any work: ship, routes, tables, hindcast, window.
 
@@ -339,6 +360,7 @@ def check_study(study: StudyConfig, tables: Any = None) -> dict[str, Any]:
     for m in dict.fromkeys(study.thrust_models):
         if known is not None and m not in known:
             raise ConfigError(f"{_tables_source(tabs)}: no '{m}' thrust model in the tables")
+    _check_table_ranges(study, tabs)
     t0, t1 = ctx.hindcast.time_range()
     w0 = np.datetime64(int(_epoch_s(study.window.start)), "s")
     w1 = np.datetime64(int(_epoch_s(study.window.end)), "s")

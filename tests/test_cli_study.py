@@ -202,3 +202,20 @@ def test_study_yaml_written_by_helper_is_valid(env, tmp_path):
     """The helper's YAML is a complete study (guards the tests above against a silent typo)."""
     data = yaml.safe_load(_study(env, tmp_path / "s").read_text())
     assert data["kind"] == "study" and data["tables"] == str(env["tables"])
+
+
+def test_sweep_grid_file_and_bad_key(env, tmp_path, capsys):
+    """--grid YAML sweeps like --set; an unknown key is a one-line error before any run."""
+    study = _study(env, tmp_path / "s", n_voyages=1, routes=(("B", ["forward"]),))
+    grid = tmp_path / "grid.yaml"
+    grid.write_text("fuel.sfoc_g_per_kwh: [170, 200]\n")
+    out = tmp_path / "g"
+    code, _, err = _cli(["sweep", study, "--grid", grid, "--out", out, "--no-progress"], capsys)
+    assert code == 0, err
+    summ = pq.read_table(out / "summary.parquet").to_pandas()
+    fuel = summ.set_index("fuel.sfoc_g_per_kwh")["fuel_no_foils_t_per_voyage"]
+    assert fuel.loc[200] / fuel.loc[170] == pytest.approx(200 / 170)  # same energy, fuel ~ SFOC
+    bad = tmp_path / "bad"
+    code, _, err = _cli(["sweep", study, "--set", "no_such_key=1,2", "--out", bad], capsys)
+    assert code == 2 and "no_such_key" in err and len(err.strip().splitlines()) == 1
+    assert not bad.exists()

@@ -168,6 +168,22 @@ def _parse_sets(sets: list[str]) -> dict[str, list]:
     return grid
 
 
+def _load_grid(path: Path) -> dict[str, list]:
+    """A sweep grid from YAML: ``{key: [v1, v2], ...}`` (dotted keys for nested ones)."""
+    if not Path(path).is_file():
+        raise UserInputError(f"{path}: sweep grid file not found")
+    try:
+        data = yaml.safe_load(Path(path).read_text())
+    except yaml.YAMLError:
+        raise UserInputError(f"{path}: not valid YAML") from None
+    if not isinstance(data, dict) or not data:
+        raise UserInputError(f"{path}: expected a mapping of keys to lists of values")
+    out = {}
+    for k, v in data.items():
+        out[str(k)] = list(v) if isinstance(v, list) else [v]
+    return out
+
+
 def register(app: typer.Typer) -> None:
     """Add the study commands to the top-level app."""
 
@@ -218,6 +234,12 @@ def register(app: typer.Typer) -> None:
             help="Sweep another key: --set retraction_hs_m=5,6,7 (dotted keys for nested ones; "
             "repeat for a grid). Each point is its own run in OUT/<key>=<value>/.",
         ),
+        grid_file: Path = typer.Option(
+            None,
+            "--grid",
+            help="YAML mapping of keys to lists of values, swept like --set "
+            "(e.g. 'retraction_hs_m: [5, 6]').",
+        ),
         out: Path = typer.Option(None, "--out", help="Output folder; default results/<name>."),
         n_voyages: int = typer.Option(None, "--n-voyages", min=1, help="Voyages per cell."),
         jobs: int = typer.Option(2, "--jobs", help="Worker processes (-1 = all cores)."),
@@ -230,7 +252,7 @@ def register(app: typer.Typer) -> None:
         progress: bool = typer.Option(True, "--progress/--no-progress", help="Progress bar."),
         fmt: TableFormat = typer.Option(TableFormat.table, "--format", help="Summary format."),
     ) -> None:
-        """Run a study over lists of values: the powers given, and any --set KEY=V1,V2 grid.
+        """Run a study over lists of values: the powers given, and a --set/--grid of other keys.
 
         The brake powers are a dimension of every study, so ``--brake-power-kw`` replaces the
         study's list in one run. Each point of a ``--set`` grid is a separate run in its own
@@ -239,7 +261,8 @@ def register(app: typer.Typer) -> None:
         """
         from ..output import write_tables
 
-        grid = _parse_sets(sets or [])
+        grid = _load_grid(grid_file) if grid_file else {}
+        grid.update(_parse_sets(sets or []))
         base = _load(study_file, n_voyages, seed, hindcast, brake_power_kw)
         out = out or Path("results") / base.name
         if not grid:

@@ -1,0 +1,57 @@
+"""The case vessel's shipped tables are the shipped code's output.
+
+A small subset of the grid is rebuilt from scratch with the settings recorded in the shipped
+file and compared node by node (the realisation of a sea state depends only on its values and the
+seed, see wavefoil_routes.seastate.realisation). If this fails, the ship config or a model
+changed since the tables were built: rebuild them with
+``wavefoil-routes tables build configs/ship/general_cargo.yaml --out wavefoil_routes/data/tables``.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from wavefoil_routes.config import TablesConfig, load_ship
+from wavefoil_routes.tables.build import build_tables
+from wavefoil_routes.tables.lookup import PerformanceTables
+from wavefoil_routes.tables.store import SHIPPED_TABLES_DIR
+
+
+@pytest.fixture(scope="module")
+def ship(configs):
+    return load_ship(configs / "ship" / "general_cargo.yaml")
+
+
+@pytest.fixture(scope="module")
+def shipped(ship):
+    return PerformanceTables.open(ship)
+
+
+def test_shipped_tables_match_the_case_vessel_config(ship, shipped):
+    """The file found is the one built for this exact ship config and the default settings."""
+    from wavefoil_routes.tables.store import tables_key
+
+    assert shipped.attrs["tables_key"] == tables_key(ship, TablesConfig())
+    assert shipped.source.startswith(str(SHIPPED_TABLES_DIR))
+    ds = shipped.ds
+    assert ds.sizes == {"thrust_model": 2, "hs_m": 17, "tp_s": 20, "heading_deg": 5,
+                        "speed_kn": 7}  # fmt: skip
+    assert np.all(np.isfinite(ds["foil_thrust_n"].values))
+
+
+def test_subset_rebuild_reproduces_shipped_nodes(ship, shipped):
+    settings = TablesConfig(**json.loads(shipped.attrs["settings_json"]))
+    sub = settings.model_copy(update={
+        "hs_m": [2.5, 4.5], "tp_s": [5.0, 9.0], "heading_deg": [135.0, 180.0],
+        "speed_kn": [9.0, 12.0],
+    })  # fmt: skip
+    new = build_tables(ship, sub, jobs=1, progress=False)
+    old = shipped.ds.sel(hs_m=sub.hs_m, tp_s=sub.tp_s, heading_deg=sub.heading_deg,
+                         speed_kn=sub.speed_kn)  # fmt: skip
+    for v in ("foil_thrust_n", "emerged_time_frac", "aoa_std_rad", "heave_std_m"):
+        np.testing.assert_allclose(new[v].values, old[v].values, rtol=1e-9, atol=1e-9, err_msg=v)
+    for v in ("added_resistance_per_hs2", "added_resistance_foils_per_hs2"):
+        np.testing.assert_allclose(new[v].values, old[v].values, rtol=1e-9, err_msg=v)

@@ -19,9 +19,9 @@ $(TESTSTAMP): $(BIN)/python pyproject.toml
 	$(BIN)/python -m pip install --quiet -e '.[dev]'
 	touch $@ $(STAMP)
 
-# Until the route study exists: the calm-water power table of the case vessel.
+# The default route study on the bundled sample: both routes and directions, 2150 kW, 200 voyages.
 run: $(STAMP)
-	$(BIN)/wavefoil-routes ship power configs/ship/general_cargo.yaml --speed-kn 8 10 12 14 16
+	$(BIN)/wavefoil-routes run configs/study_default.yaml --out results/default
 
 test: $(TESTSTAMP)
 	$(BIN)/python -m pytest -q

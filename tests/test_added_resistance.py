@@ -116,6 +116,12 @@ def test_qtf_symmetric_and_zero_in_long_waves(ship):
     assert np.all(np.abs(a[..., 0]) < 1e-3 * np.abs(a).max())
 
 
+def _cb_lpp(h) -> float:
+    """Block coefficient on Lpp, the length the two regressions are written in (L&P 2020 and
+    ITTC 7.5-04-01-01.2 use L = Lpp, CB = V / (Lpp B T)); Table 1's CB 0.612 refers to Lwl."""
+    return h.displacement_m3 / (h.lpp_m * h.beam_m * h.draught_m)
+
+
 def _lp_miss(speed_kn: float, ours: int, theirs: int, factor: float):
     reason = f"bare-hull QTF peak {ours} kN/m2 vs L&P {theirs} kN/m2 (factor {factor})"
     return pytest.param(speed_kn, marks=pytest.mark.xfail(strict=True, reason=reason))
@@ -125,19 +131,20 @@ def _lp_miss(speed_kn: float, ours: int, theirs: int, factor: float):
     "speed_kn",
     [
         6.0,
-        _lp_miss(9.0, 147, 224, 1.53),
-        _lp_miss(12.0, 186, 291, 1.57),
-        _lp_miss(15.0, 228, 345, 1.51),
+        _lp_miss(9.0, 147, 228, 1.55),
+        _lp_miss(12.0, 186, 294, 1.58),
+        _lp_miss(15.0, 228, 347, 1.52),
         18.0,
     ],
 )
 def test_bare_hull_vs_liu_papanikolaou_peak(ship, speed_kn):
     """Bare-hull head-sea QTF peak within a factor 1.5 of Liu & Papanikolaou (2020), an
-    independent regression of model tests (case vessel Lpp, B, T, CB of Table 1, kyy 0.25)."""
+    independent regression of model tests (case vessel Lpp, B, T of Table 1, CB on Lpp from
+    Table 1's volume, 0.663; kyy 0.25)."""
     omega = np.linspace(0.3, 2.0, 341)
     ours = added_resistance_qtf(ship, [speed_kn * KNOT], [np.pi], omega, foils=False)[0, 0]
     h = ship.hull
-    lp = liu_papanikolaou(h.lpp_m, h.beam_m, h.draught_m, h.cb, speed_kn * KNOT, np.pi, omega)
+    lp = liu_papanikolaou(h.lpp_m, h.beam_m, h.draught_m, _cb_lpp(h), speed_kn * KNOT, np.pi, omega)
     ratio = lp.max() / ours.max()
     assert 1 / 1.5 < ratio < 1.5
 
@@ -151,10 +158,11 @@ def test_liu_papanikolaou_following_seas_refused():
 @pytest.mark.parametrize("speed_kn", [9.0, 12.0, 15.0, 18.0])
 def test_bare_hull_vs_stawave2_peak(ship, speed_kn):
     """Bare-hull head-sea QTF peak within a factor 1.5 of STAwave-2 (ITTC 7.5-04-01-01.2), a
-    second independent empirical estimate (Fn 0.15-0.30 here, inside its stated range)."""
+    second independent empirical estimate (Fn 0.15-0.30 here, inside its stated range; CB on
+    Lpp as for L&P)."""
     omega = np.linspace(0.3, 2.0, 341)
     ours = added_resistance_qtf(ship, [speed_kn * KNOT], [np.pi], omega, foils=False)[0, 0]
     h = ship.hull
-    sta = stawave2(h.lpp_m, h.beam_m, h.draught_m, h.cb, speed_kn * KNOT, omega)
+    sta = stawave2(h.lpp_m, h.beam_m, h.draught_m, _cb_lpp(h), speed_kn * KNOT, omega)
     ratio = sta.max() / ours.max()
     assert 1 / 1.5 < ratio < 1.5

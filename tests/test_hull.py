@@ -55,8 +55,9 @@ def test_generated_hull_reproduces_table1(case_hydrostatics, key, tol):
 
 @pytest.mark.xfail(
     strict=True,
-    reason="generated hull (no bulb, no appendages) has S = 2384 m2, 7.9 % below Table 1; "
-    "Holtrop's bulb-free estimate for these particulars is 2426 m2",
+    reason="generated hull (no bulb, skeg or appendages) has S = 2384 m2, 7.9 % below Table 1; "
+    "smooth-hull estimates give 2352-2426 m2; bulb/skeg/girth candidates add at most ~4 % "
+    "(docs/seakeeping.md section 1)",
 )
 def test_generated_hull_wetted_surface_table1(case_hydrostatics):
     """Wetted surface of the generated hull vs Table 1 (2588.62 m2) within 2 %."""

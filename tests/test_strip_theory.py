@@ -43,8 +43,9 @@ def wigley_models(shared):
 
 # Known misses, reported rather than hidden (strip theory vs the experiments).
 _KNOWN_MISS = {
-    ("10-IV", "pitch", 1.5): "zero-speed pitch of the wide Wigley IV 24 % low (strip theory)",
-    ("10-IV", "pitch", 2.0): "zero-speed pitch of the wide Wigley IV 18 % low (strip theory)",
+    # k_yy (0.25 L, data file), KG and the wave moment were checked: docs/seakeeping.md section 6
+    ("10-IV", "pitch", 1.5): "zero-speed pitch of the wide Wigley IV 0.53 vs 0.69 (strip theory)",
+    ("10-IV", "pitch", 2.0): "zero-speed pitch of the wide Wigley IV 0.44 vs 0.54 (strip theory)",
 }
 
 

@@ -115,16 +115,18 @@ def make_figures(out: Path | str, ship_file: Path | str, shared: Path | str | No
 
     omega = np.linspace(0.2, 2.2, 221)
     h = ship.hull
+    # the regressions are written in L = Lpp with CB = V / (Lpp B T); Table 1's CB is on Lwl
+    cb_lpp = h.displacement_m3 / (h.lpp_m * h.beam_m * h.draught_m)
     fig, ax = plt.subplots(figsize=(6.5, 4.2), constrained_layout=True)
     for kn, c in ((6, "C0"), (12, "C1"), (18, "C3")):
         u = kn * KNOT
         q0 = added_resistance_qtf(ship, [u], [np.pi], omega, False)[0, 0] / 1e3
         q1 = added_resistance_qtf(ship, [u], [np.pi], omega, True)[0, 0] / 1e3
-        lp = liu_papanikolaou(h.lpp_m, h.beam_m, h.draught_m, h.cb, u, np.pi, omega) / 1e3
+        lp = liu_papanikolaou(h.lpp_m, h.beam_m, h.draught_m, cb_lpp, u, np.pi, omega) / 1e3
         ax.plot(omega, q0, c + "--", label=f"{kn} kn no foils")
         ax.plot(omega, q1, c + "-", label=f"{kn} kn foils")
         ax.plot(omega, lp, c + ":", label=f"{kn} kn Liu & Papanikolaou")
-        sta = stawave2(h.lpp_m, h.beam_m, h.draught_m, h.cb, u, omega) / 1e3
+        sta = stawave2(h.lpp_m, h.beam_m, h.draught_m, cb_lpp, u, omega) / 1e3
         ax.plot(omega, sta, c + "-.", lw=0.8, label=f"{kn} kn STAwave-2")
     ax.set(xlabel="omega [rad/s]", ylabel="R_aw / zeta_a^2 [kN/m^2]", title="head seas")
     ax.grid(alpha=0.3)

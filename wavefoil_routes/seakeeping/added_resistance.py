@@ -212,7 +212,7 @@ def liu_papanikolaou(
     lpp_m, beam_m, draught_m
         Main dimensions. [m]
     cb
-        Block coefficient. [-]
+        Block coefficient on Lpp, ``V / (Lpp B T)`` (the regression's length basis). [-]
     speed_m_s, heading_rad, omega_rad_s
         Broadcastable: speed [m/s], heading in *our* convention (pi head seas; the formula's
         ``alpha = pi - beta``) [rad], wave frequency [rad/s].
@@ -317,7 +317,7 @@ def stawave2(
     lpp_m, beam_m, draught_m
         Main dimensions. [m]
     cb
-        Block coefficient. [-]
+        Block coefficient on Lpp, ``V / (Lpp B T)`` (the regression's length basis). [-]
     speed_m_s, omega_rad_s
         Broadcastable ship speed [m/s] and wave frequency [rad/s]; head seas.
     kyy

@@ -9,7 +9,6 @@ from __future__ import annotations
 from importlib.metadata import PackageNotFoundError, version
 
 from .config import load_routes, load_ship, load_study
-from .study import StudyResults, override_study, read_results, run_study
 
 try:
     __version__ = version("wavefoil-routes")
@@ -18,3 +17,14 @@ except PackageNotFoundError:  # pragma: no cover - running from a source tree
 
 __all__ = ["__version__", "load_ship", "load_study", "load_routes"]
 __all__ += ["run_study", "override_study", "read_results", "StudyResults"]
+
+_STUDY_API = {"run_study", "override_study", "read_results", "StudyResults"}
+
+
+def __getattr__(name: str):
+    """The study API (``run_study`` ...), imported on first use to keep ``import`` light."""
+    if name in _STUDY_API:
+        from . import study
+
+        return getattr(study, name)
+    raise AttributeError(f"module 'wavefoil_routes' has no attribute {name!r}")

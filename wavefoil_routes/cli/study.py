@@ -284,6 +284,12 @@ def register(app: typer.Typer) -> None:
             )
             sub = "_".join(f"{k}={v}" for k, v in zip(keys, values, strict=True))
             studies.append((values, study, out / sub.replace(os.sep, "-")))
+        from .. import study as api
+        from ..output import check_output_dir
+
+        check_output_dir(out)
+        for _, study, _ in studies:  # tables, hindcast, window: before the first run
+            api.check_study(study)
         frames = []
         for values, study, sub_out in studies:
             typer.echo(f"sweep point {sub_out.name}", err=True)

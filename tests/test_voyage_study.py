@@ -358,3 +358,62 @@ def test_tables_not_covering_the_abort_limit_fail_before_sailing(calm_hindcast, 
     study = load_study(write_study(tmp_path, calm_hindcast, routes=(("B", ["forward"]),)))
     with pytest.raises(ConfigError, match="hs_m covers 0-6 m.*abort_hs_m"):
         run_study(study, tables=small)
+
+
+def test_marcher_equals_scalar_hand_march_with_shipped_tables(tmp_path):
+    """One voyage on route B, constant Hs 3 m, Tp 9 s, waves from the north, wind 8 m/s from
+    30 deg: the vectorised study equals a scalar hand march (brentq for V at every 2 h step,
+    PerformanceTables.lookup at that V, course from the route) to 1e-6.
+
+    Uses the case vessel's shipped tables file (any version: realistic values are the point,
+    not the config key); skipped when none is shipped.
+    """
+    from wavefoil_routes.tables.store import SHIPPED_TABLES_DIR
+
+    ship = _ship()
+    files = sorted(SHIPPED_TABLES_DIR.glob(f"{ship.name}_*.nc"))
+    if not files:
+        pytest.skip(f"no shipped tables in {SHIPPED_TABLES_DIR}")
+    tabs = PerformanceTables.from_file(files[0])
+    ws, wfrom = 8.0, 30.0
+    u = -ws * np.sin(np.radians(wfrom))
+    v = -ws * np.cos(np.radians(wfrom))
+    hc = write_hindcast(tmp_path / "c.nc", hs=3.0, tp=9.0, wave_from=0.0, u10=u, v10=v)
+    path = write_study(tmp_path, hc, routes=(("B", ["forward"]),), n_voyages=1,
+                       zero_thrust_variant=True)  # fmt: skip
+    res = run_study(load_study(path), tables=tabs)
+    voy = res.voyages.set_index("zero_thrust")
+
+    route = Route.from_config(load_routes(ROUTES_YAML).routes["B"], "forward")
+    eta = ship.propulsion.eta_d * ship.propulsion.eta_s
+    p_b, step = 2150e3, 7200.0
+    s = t = e = 0.0
+    e_f = {False: 0.0, True: 0.0}
+    while s < route.length_m - 1e-6:
+        _, _, course = route.position(np.array([s]))
+        c = float(course[0])
+        beta = abs(c % (2 * np.pi) - np.pi)  # waves from 0 deg travel to 180 deg
+
+        def look(x, beta=beta):
+            return tabs.lookup(3.0, 9.0, beta, x, "leishman-beddoes")
+
+        def r_nf(x, c=c, look=look):
+            r = calm_water_resistance(ship, np.array([x]))[0]
+            r += wind_resistance(ship, np.array([x]), c, ws, np.radians(wfrom))[0]
+            return r + float(look(x)["added_resistance_n"])
+
+        vel = brentq(lambda x: r_nf(x) * x - p_b * eta, 0.5, 9.0, xtol=1e-12)
+        dt = min(step, (route.length_m - s) / vel)
+        d = look(vel)
+        for zero in (False, True):
+            thrust = 0.0 if zero else float(d["foil_thrust_n"])
+            gain = float(d["added_resistance_n"] - d["added_resistance_foils_n"]) + thrust
+            p_f = p_b if gain <= 0 else max(p_b - gain * vel / eta, 0.0)
+            e_f[zero] += p_f * dt
+        e += p_b * dt
+        s += vel * dt
+        t += dt
+    np.testing.assert_allclose(voy["duration_h"], t / 3600, rtol=1e-6)
+    np.testing.assert_allclose(voy["energy_no_foils_kwh"], e / 3.6e6, rtol=1e-6)
+    for zero in (False, True):
+        np.testing.assert_allclose(voy.loc[zero, "energy_foils_kwh"], e_f[zero] / 3.6e6, rtol=1e-6)

@@ -1,8 +1,8 @@
 """Voyage simulation: two identical ships sail a route side by side, one with wavefoils.
 
 This is sections 4.1 and 5 of the route study (Boeckmann, Steen & Myrhaug) as a vectorised
-marching scheme. Many voyages of one *unit* (a route, a direction and a constant brake power of
-the ship without foils) are marched together, one array element per voyage:
+marching scheme. Many voyages -- of one or several *units* (a route, a direction and a constant
+brake power of the ship without foils) -- are marched together, one array element per voyage:
 
 1. at the start of each time step every voyage reads the sea state and wind at its position and
    time (``sample``);
@@ -22,7 +22,8 @@ the ship without foils) are marched together, one array element per voyage:
 5. both ships advance ``V dt``; the last step is shortened so that each voyage ends exactly at
    the end of the route.
 
-An aborted voyage is replaced by a new draw of the start time. Each voyage *slot* ``i`` of a unit
+An aborted voyage is replaced by a new draw of the start time, which restarts at once in the same
+batch (:func:`simulate_lanes`). Each voyage *slot* ``i`` of a unit
 draws its start times from its own random stream, keyed by ``(seed, route, direction, i,
 attempt)`` (:func:`draw_start_times`): the voyages of a study do not depend on how the slots are
 split between workers, and the first ``k`` voyages of an ``n``-voyage study are the voyages of a
@@ -330,14 +331,14 @@ class VoyageBatch:
     Attributes
     ----------
     start_s : start time, seconds since the Unix epoch. [s]
-    aborted : bool, the voyage met an abort sea state (its other fields are then partial).
+    aborted : bool, the voyage met an abort sea state (without ``redraw``; fields then partial).
     duration_s : sailing time. [s]
     distance_m : distance sailed (the route length when not aborted). [m]
     energy_no_foils_j : brake energy of the ship without foils. [J]
     energy_foils_j : (n_variants, n) brake energy of the ship with foils. [J]
     retracted_s : (n_variants, n) time with the foils retracted. [s]
     emerged_s : (n_variants, n) time with any foil section out of the water. [s]
-    n_steps : number of time steps sailed.
+    n_steps : number of time steps sailed (including those of redrawn attempts).
     """
 
     start_s: np.ndarray

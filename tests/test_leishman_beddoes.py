@@ -244,6 +244,37 @@ def test_reverse_flow_and_wrap_are_continuous():
     assert np.all(np.abs(np.diff(out.cc[:, 0])) < 0.02)
 
 
+def test_substeps_converge_and_chunk():
+    """A coarse input record (dS = 1 per input step) run with max_step_semichords = 0.05 gives
+    the cycle-mean CC and the CN max of a run sampled finely at dS = 0.05 (within 2 %, the
+    difference being the linear interpolation of the input), and cutting it in chunks changes
+    nothing."""
+    c, u, k = 2.65, 6.0, 0.1
+    om = 2 * k * u / c
+    per = 2 * np.pi / om
+    res = []
+    for ds, ms in ((0.05, None), (1.0, 0.05)):
+        dt = ds * c / (2 * u)
+        n = int(round(5 * per / dt))
+        dt = 5 * per / n
+        t = np.arange(n) * dt
+        a = np.deg2rad(15.0 + 10.0 * np.sin(om * t))
+        q = np.deg2rad(10.0) * om * np.cos(om * t)
+        out = leishman_beddoes(a, u, dt, c, SEC, 6.54, pitch_rate_rad_s=q, max_step_semichords=ms)
+        last = t >= 4 * per
+        res.append((out.cc[last, 0].mean(), out.cn[last, 0].max()))
+    assert res[1][0] == pytest.approx(res[0][0], rel=0.02)
+    assert res[1][1] == pytest.approx(res[0][1], rel=0.02)
+    st = LBState.new(1)
+    whole = leishman_beddoes(a, u, dt, c, SEC, 6.54, pitch_rate_rad_s=q, max_step_semichords=0.05)
+    parts = [
+        leishman_beddoes(a[i:j], u, dt, c, SEC, 6.54, pitch_rate_rad_s=q[i:j], state=st,
+                         max_step_semichords=0.05)
+        for i, j in ((0, 40), (40, 41), (41, len(a)))
+    ]  # fmt: skip
+    np.testing.assert_array_equal(np.vstack([p.cn for p in parts]), whole.cn)
+
+
 def test_vanishing_speed_is_finite_and_force_vanishes():
     """Inflow speed falling to zero (a foil at zero ship speed between wave orbits): the
     coefficients stay finite and the section force U^2 c cn goes to zero with U (forces scale

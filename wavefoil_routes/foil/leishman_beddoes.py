@@ -305,9 +305,11 @@ class LBState:
     ``values`` is a ``[15, n_batch]`` array (flag ``fresh``, previous 3/4-chord angle, normal
     velocity and pitch rate, deficiency states X, Y, D_p, D_f, D_r, previous CN_P, f', r', C_V,
     vortex lift CN_v and vortex clock tau_v). A fresh section starts from the steady state.
+    ``last_inputs`` keeps the last input row (alpha, U, q) for sub-stepping across chunks.
     """
 
     values: NDArray[np.float64]
+    last_inputs: tuple | None = None
 
     @classmethod
     def new(cls, n_batch: int) -> LBState:
@@ -323,7 +325,8 @@ class LBState:
 
     def copy(self) -> LBState:
         """An independent copy."""
-        return LBState(self.values.copy())
+        last = None if self.last_inputs is None else tuple(x.copy() for x in self.last_inputs)
+        return LBState(self.values.copy(), last)
 
 
 # --------------------------------------------------------------------------------------------
@@ -875,6 +878,49 @@ def _setup(
     return alpha, speed, q, has_q, wet, has_wet, dt, chord, kh, inv_pia, par, data, state
 
 
+def _substeps(speed, chord, dt, max_ds) -> int:
+    """Sub-steps per input step so that 2 U dt / c <= max_ds everywhere (1 if None)."""
+    if max_ds is None:
+        return 1
+    if not max_ds > 0:
+        raise UserInputError(f"max_step_semichords must be > 0 (got {max_ds})")
+    ds_max = float(np.max(speed) * 2.0 * dt / np.min(chord)) if speed.size else 0.0
+    return max(1, int(np.ceil(ds_max / max_ds - 1e-12)))
+
+
+def _refine(x, prev, m, angle=False):
+    """Linear interpolation of ``x [n, nb]`` onto ``m`` sub-steps per step, from ``prev`` (the
+    last row of the previous chunk; None: the first row stands alone). Angles go the short way
+    round."""
+    base = x if prev is None else np.vstack([prev[None, :], x])
+    d = np.diff(base, axis=0)
+    if angle:
+        d = d - 2.0 * np.pi * np.floor((d + np.pi) / (2.0 * np.pi))
+    fr = (np.arange(1, m + 1) / m)[None, :, None]
+    fine = (base[:-1, None, :] + fr * d[:, None, :]).reshape(-1, x.shape[1])
+    return np.ascontiguousarray(fine if prev is not None else np.vstack([x[:1], fine]))
+
+
+def _refine_inputs(alpha, speed, q, has_q, wet, has_wet, state, m):
+    """Inputs on the fine time grid and the fine indices of the input samples."""
+    n = alpha.shape[0]
+    last = state.last_inputs
+    prev = (None, None, None) if last is None else last
+    fa = _refine(alpha, prev[0], m, angle=True)
+    fu = _refine(speed, prev[1], m)
+    if has_q and last is not None and prev[2] is None:
+        prev = (prev[0], prev[1], q[0])
+    fq = _refine(q, prev[2], m) if has_q else q
+    if last is None:
+        rows = np.r_[0, np.repeat(np.arange(1, n), m)]
+    else:
+        rows = np.repeat(np.arange(n), m)
+    fw = np.ascontiguousarray(wet[rows]) if has_wet else wet
+    idx = (np.arange(n) + 1) * m - 1 if last is not None else np.arange(n) * m
+    state.last_inputs = (alpha[-1].copy(), speed[-1].copy(), q[-1].copy() if has_q else None)
+    return fa, fu, fq, fw, idx
+
+
 def leishman_beddoes(
     alpha_rad: ArrayLike,
     speed_m_s: ArrayLike,
@@ -888,6 +934,7 @@ def leishman_beddoes(
     state: LBState | None = None,
     reynolds_number: float | None = None,
     parallel: bool = False,
+    max_step_semichords: float | None = None,
 ) -> ForceCoefficients:
     """Leishman-Beddoes dynamic-stall force coefficients of a batch of sections.
 
@@ -922,6 +969,12 @@ def leishman_beddoes(
         Re of a packaged table when ``section`` is a name. [-]
     parallel
         Run the batch on all numba threads (default one core).
+    max_step_semichords
+        If given, every input step is split into ``m`` equal sub-steps, with ``m`` the smallest
+        integer that keeps ``2 U dt / (m c)`` at or below this value over the batch; the inputs
+        are interpolated linearly (angles the short way round) and the output is returned at
+        the input steps. Lets a coarse input record run the model at a converged step
+        (docs/foil_model.md, "Time step"). None: one model step per input step.
 
     Returns
     -------
@@ -932,10 +985,17 @@ def leishman_beddoes(
         alpha_rad, speed_m_s, dt_s, chord_m, section, aspect_ratio, submerged,
         pitch_rate_rad_s, constants, state, reynolds_number,
     )  # fmt: skip
+    idx = None
+    if max_step_semichords is not None:
+        m = _substeps(speed, chord, dt, max_step_semichords)
+        alpha, speed, q, wet, idx = _refine_inputs(alpha, speed, q, has_q, wet, has_wet, state, m)
+        dt = dt / m
     out = [np.empty(alpha.shape) for _ in range(4)]
     fn = _lb_parallel if parallel else _lb_serial
     fn(alpha, speed, q, has_q, wet, has_wet, dt, chord, kh, inv_pia, par, data.dyn, data.stat,
        state.values, 0, *out, np.zeros((N_ACC, 1)))  # fmt: skip
+    if idx is not None:
+        out = [x[idx] for x in out]
     return ForceCoefficients(*out)
 
 
@@ -953,12 +1013,15 @@ def leishman_beddoes_stats(
     stats: ForceStats | None = None,
     reynolds_number: float | None = None,
     parallel: bool = False,
+    max_step_semichords: float | None = None,
 ) -> ForceStats:
     """Like :func:`leishman_beddoes`, but accumulates statistics instead of histories.
 
     Feed a long record chunk by chunk, passing ``state`` and ``stats`` back in; nothing of size
-    ``n_steps`` is allocated beyond the inputs. The sums are of ``U^2 c cc`` and ``U^2 c cn``
-    (see :class:`~.forces.ForceStats`); the section thrust is ``1/2 rho ds`` times their mean.
+    ``n_steps`` is allocated beyond the inputs (with ``max_step_semichords`` the inputs are
+    refined onto the sub-steps, and the statistics are taken over those). The sums are of
+    ``U^2 c cc`` and ``U^2 c cn`` (see :class:`~.forces.ForceStats`); the section thrust is
+    ``1/2 rho ds`` times their mean.
 
     Returns
     -------
@@ -973,6 +1036,10 @@ def leishman_beddoes_stats(
         stats = ForceStats(alpha.shape[1])
     elif stats.n_batch != alpha.shape[1]:
         raise UserInputError(f"stats has {stats.n_batch} sections, inputs have {alpha.shape[1]}")
+    if max_step_semichords is not None:
+        m = _substeps(speed, chord, dt, max_step_semichords)
+        alpha, speed, q, wet, _ = _refine_inputs(alpha, speed, q, has_q, wet, has_wet, state, m)
+        dt = dt / m
     dummy = np.zeros((1, 1))
     fn = _lb_parallel if parallel else _lb_serial
     fn(alpha, speed, q, has_q, wet, has_wet, dt, chord, kh, inv_pia, par, data.dyn, data.stat,

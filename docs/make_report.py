@@ -358,6 +358,7 @@ def section_raos(rep: Report, ship, paper: dict) -> dict:
     ds = rao_table(ship, speeds, np.array([180.0]), omega)
     fig, axes = plt.subplots(1, 2, figsize=(9.5, 3.8))
     rows = []
+    change: dict = {}
     colours = ["C0", "C1", "C3"]
     for c, v in zip(colours, speeds, strict=True):
         row = [f"{v:g}"]
@@ -374,6 +375,7 @@ def section_raos(rep: Report, ship, paper: dict) -> dict:
                 f"{foil[jf]:.3f} @ {omega[jf]:.2f}",
                 fmt(percent_diff(foil[jf], bare[ib]), 0),
             ]
+            change[(float(v), var)] = percent_diff(foil[jf], bare[ib])
         rows.append(row)
     axes[0].set_ylabel("heave RAO [m/m]")
     axes[1].set_ylabel("pitch RAO [deg/m]")
@@ -408,7 +410,7 @@ def section_raos(rep: Report, ship, paper: dict) -> dict:
         )  # fmt: skip
     )
     rep.figure(fig, "fig07_raos", "Heave and pitch RAOs with and without foils, head seas")
-    return {"rao_rows": rows}
+    return {"rao_rows": rows, "peak_change_pct": change}
 
 
 def _fig8_data(ship, hs_list, tp_grid, speeds_kn, tp_fixed=9.1, speed_fixed_kn=12.0):
@@ -540,6 +542,7 @@ def section_time_series(ship, hs_m: float, tp_s: float, speed_kn: float, heading
         "t_s": np.arange(n_steps) * dt,
         "dt_s": dt,
         "alpha_rad": alpha[:, inner_port],
+        "uin_m_s": uin[:, inner_port],
         "wet": wet[:, inner_port],
         "fc_n": {},
         "thrust_n": {},
@@ -570,9 +573,22 @@ def section_foil_forces(rep: Report, ship, paper: dict, tables) -> dict:
     rows = []
     window = 60.0
     results = {}
+    stats: dict = {}
     for i, vk in enumerate(speeds):
         r = section_time_series(ship, hs, tp, vk)
         results[vk] = r
+        wet_abs = np.abs(np.degrees(r["alpha_rad"][r["wet"]]))
+        stats[vk] = {
+            "thrust_qs_kn": r["thrust_n"][MODEL_1] / 1e3,
+            "thrust_lb_kn": r["thrust_n"][MODEL_2] / 1e3,
+            "fc_qs_kn": r["fc_mean_n"][MODEL_1] / 1e3,
+            "fc_lb_kn": r["fc_mean_n"][MODEL_2] / 1e3,
+            "above45_pct": 100 * _mean(wet_abs > 45),
+            "fc_min_qs_kn": float(np.min(r["fc_n"][MODEL_1])) / 1e3,
+            "fc_min_lb_kn": float(np.min(r["fc_n"][MODEL_2])) / 1e3,
+            "uin_at_lb_min": float(r["uin_m_s"][int(np.argmin(r["fc_n"][MODEL_2]))]),
+            "dt_s": float(r["dt_s"]),
+        }
         t = r["t_s"]
         t0 = 0.3 * t[-1]
         sel = (t >= t0) & (t < t0 + window)
@@ -601,8 +617,13 @@ def section_foil_forces(rep: Report, ship, paper: dict, tables) -> dict:
                 fmt(np.max(wet_a) if wet_a.size else np.nan, 0),
                 fmt(100 * np.mean(wet_a > 20), 1),
                 fmt(100 * np.mean((wet_a > 29) & (wet_a < 49)), 1),
+                fmt(100 * np.mean(wet_a > 45), 1),
                 fmt(r["fc_mean_n"][MODEL_1] / 1e3, 2),
                 fmt(r["fc_mean_n"][MODEL_2] / 1e3, 2),
+                fmt(np.min(r["fc_n"][MODEL_1]) / 1e3, 1)
+                + " / "
+                + fmt(np.min(r["fc_n"][MODEL_2]) / 1e3, 1),
+                fmt(r["uin_m_s"][int(np.argmin(r["fc_n"][MODEL_2]))], 2),
                 fmt(r["thrust_n"][MODEL_1] / 1e3, 1),
                 fmt(r["thrust_n"][MODEL_2] / 1e3, 1),
                 (fmt(tab[MODEL_1], 1) + " / " + fmt(tab[MODEL_2], 1)) if tab else "-",
@@ -638,8 +659,11 @@ def section_foil_forces(rep: Report, ship, paper: dict, tables) -> dict:
                 "max abs alpha [deg]",
                 "time abs alpha > 20 deg [%]",
                 "time in 29-49 deg [%]",
+                "time abs alpha > 45 deg [%]",
                 "mean F_C QS [kN]",
                 "mean F_C L-B [kN]",
+                "min F_C QS / L-B [kN]",
+                "U_in at L-B min [m/s]",
                 "thrust QS [kN]",
                 "thrust L-B [kN]",
                 "table QS / L-B [kN]",
@@ -649,7 +673,7 @@ def section_foil_forces(rep: Report, ship, paper: dict, tables) -> dict:
     )
     rep.figure(fig, "fig10_13_section_forces",
                "Angle of attack and chordwise force of the innermost port section")  # fmt: skip
-    return {"rows": rows}
+    return {"rows": rows, "stats": stats}
 
 
 def section_thrust_power(rep: Report, ship, paper: dict, tables) -> dict:
@@ -705,6 +729,46 @@ def section_thrust_power(rep: Report, ship, paper: dict, tables) -> dict:
     rep.add(markdown_table(header, table_rows))
     rep.figure(fig, "fig14_16_thrust_power", "Foil thrust and brake power against speed, head seas")
     return {}
+
+
+def section_thrust_heading(rep: Report, ship, tables) -> dict:
+    """Mean foil thrust and damping against wave heading, from the tables (at table nodes)."""
+    from wavefoil_routes.constants import KNOT
+    from wavefoil_routes.ship.resistance import calm_water_resistance
+
+    heads = tables.ds["heading_deg"].values.astype(float)
+    models = [m for m in (MODEL_1, MODEL_2) if m in tables.thrust_models]
+    rows = []
+    out = {}
+    for hs, tp in ((3.0, 9.0), (3.0, 11.0)):
+        for vk in (6.0, 12.0):
+            rt = float(calm_water_resistance(ship, vk * KNOT)) / 1e3
+            for h in heads:
+                lk = {m: tables.lookup(hs, tp, np.radians(h), vk * KNOT, m) for m in models}
+                first = lk[models[0]]
+                dmp = float(first["added_resistance_n"] - first["added_resistance_foils_n"]) / 1e3
+                th = {m: float(lk[m]["foil_thrust_n"]) / 1e3 for m in models}
+                out[(hs, tp, vk, h)] = th
+                rows.append(
+                    [f"{hs:g}", f"{tp:g}", f"{vk:g}", f"{h:g}"]
+                    + [fmt(th[m], 1) for m in models]
+                    + [fmt(float(first["added_resistance_n"]) / 1e3, 1), fmt(dmp, 1), fmt(rt, 0)]
+                )
+    rep.add("### Foil thrust against wave heading (not in the paper)\n")
+    rep.add(
+        "The paper shows thrust in head seas only. Its near-equal savings in opposite directions "
+        "of both routes (Table 4: 38 vs 41 %, 34 vs 31 % at 686 kW) imply thrust of comparable "
+        "size from ahead and from astern; ours, from the tables at their nodes [kN]:\n"
+    )
+    rep.add(
+        markdown_table(
+            ["Hs [m]", "Tp [s]", "speed [kn]", "heading [deg]"]
+            + [f"thrust {m}" for m in models]
+            + ["dR_wave no foils", "damping dR_wave - dR_wave,foils", "R_T"],
+            rows,
+        )
+    )
+    return out
 
 
 # ============================================================================================
@@ -776,6 +840,23 @@ def section_study_tables(rep: Report, res, paper: dict, failures, n_voyages: int
     ci = {k: [f"[{fmt(a)}, {fmt(b)}]" for a, b in zip(lo2[k], hi2[k], strict=True)] for k in mean2}
     rep.add("### Table 4: mean fuel saving [%]\n")
     rep.add(side_by_side(mean2, pt["table4"]["values"], powers, 1, names, ci))
+    rows = []
+    for route in ("A", "B"):
+        f, r = mean2.get(f"{route} forward"), mean2.get(f"{route} reverse")
+        pf = pt["table4"]["values"][f"{route} forward"]
+        pr = pt["table4"]["values"][f"{route} reverse"]
+        if f is None or r is None:
+            continue
+        row = [f"route {route}, round trip"]
+        for j, _ in enumerate(powers):
+            row += [fmt((f[j] + r[j]) / 2), fmt((pf[j] + pr[j]) / 2)]
+        rows.append(row)
+    if rows:
+        header = ["route"]
+        for p in powers:
+            header += [f"{p:g} kW ours", f"{p:g} kW paper"]
+        rep.add("\nMean of the two directions (a round trip), model 2 [%]:\n")
+        rep.add(markdown_table(header, rows))
     zero = pivot_cells(s, "mean_saving_pct", powers, MODEL_2, True)
     rep.add("\n### Table 5: mean fuel saving with the foil thrust set to zero [%]\n")
     rep.add(side_by_side(zero, pt["table5"]["values"], powers, 1, names))
@@ -829,7 +910,7 @@ def section_study_tables(rep: Report, res, paper: dict, failures, n_voyages: int
             "emerged": em, "decreasing": verdict}  # fmt: skip
 
 
-def section_histograms(rep: Report, res, paper: dict, study_out: dict) -> None:
+def section_histograms(rep: Report, res, paper: dict, study_out: dict) -> dict:
     from wavefoil_routes.plots import convergence_figure, histogram_figure
 
     plt = _plt()
@@ -838,10 +919,15 @@ def section_histograms(rep: Report, res, paper: dict, study_out: dict) -> None:
     rep.add(f"Paper: {paper['figures']['fig17_20']}\n")
     rows = []
     sm = s[(s.thrust_model == MODEL_2) & (~s.zero_thrust.astype(bool))]
+    v = res.voyages
+    v = v[(v.thrust_model == MODEL_2) & (~v.zero_thrust.astype(bool))]
     for _, r in sm.sort_values(["route", "direction", "brake_power_kw"]).iterrows():
+        x = v[(v.route == r.route) & (v.direction == r.direction)
+              & (v.brake_power_kw == r.brake_power_kw)].saving_pct.to_numpy()  # fmt: skip
         rows.append([
             route_key(r.route, r.direction), f"{r.brake_power_kw:g}", fmt(r.mean_saving_pct),
             fmt(r.median_saving_pct), fmt(r.p10_saving_pct), fmt(r.p90_saving_pct),
+            fmt(_max(x)), fmt(100 * _mean(x < 2.0), 0),
             fmt(r.aggregate_saving_pct), fmt(r.mean_speed_kn, 2), fmt(r.fuel_saved_t_per_voyage, 2),
         ])  # fmt: skip
     rep.add(
@@ -857,6 +943,8 @@ def section_histograms(rep: Report, res, paper: dict, study_out: dict) -> None:
                 "median [%]",
                 "p10 [%]",
                 "p90 [%]",
+                "max [%]",
+                "voyages < 2 % [%]",
                 "aggregate [%]",
                 "mean speed [kn]",
                 "fuel saved [t/voyage]",
@@ -879,7 +967,7 @@ def section_histograms(rep: Report, res, paper: dict, study_out: dict) -> None:
     cc = c[(c.brake_power_kw == 2150.0) & (c.thrust_model == MODEL_2) & (~c.zero_thrust)]
     if cc.empty:
         rep.add("(no 2150 kW cells)\n")
-        return
+        return {}
     rows = []
     for (route, direction), g in cc.groupby(["route", "direction"]):
         g = g.sort_values("n_voyages")
@@ -912,6 +1000,7 @@ def section_histograms(rep: Report, res, paper: dict, study_out: dict) -> None:
     fig = convergence_figure(cc)
     rep.figure(fig, "fig21_convergence", "Mean saving against number of voyages, 2150 kW")
     plt.close("all")
+    return {"conv_rows": rows}
 
 
 # ============================================================================================
@@ -976,6 +1065,12 @@ def _mean(x: np.ndarray) -> float:
     return float(x.mean()) if x.size else float("nan")
 
 
+def _max(x: np.ndarray) -> float:
+    """Largest value as float; NaN when empty."""
+    x = np.asarray(x, dtype=float)
+    return float(x.max()) if x.size else float("nan")
+
+
 def _calm_speed(ship, brake_power_w: float, v_max_m_s: float) -> float:
     """Calm-water speed (no wind) at a brake power. [m/s]"""
     from wavefoil_routes.ship.resistance import calm_water_resistance, speed_for_power
@@ -990,50 +1085,97 @@ def _calm_speed(ship, brake_power_w: float, v_max_m_s: float) -> float:
     return float(v[0])
 
 
-def climate_decomposition(ship, tables, climate: dict, powers_kw: Sequence[float],
-                          model: str = MODEL_2) -> pd.DataFrame:  # fmt: skip
-    """Fixed-speed energy budget of the foils over the route climate, per heading sector.
+SPEED_BANDS = [(0.0, 3.0), (3.0, 6.0), (6.0, 9.0), (9.0, 12.0), (12.0, 99.0)]
 
-    At every sample of :func:`route_climate` the ship sails at its calm-water speed for the
-    power (no speed loss, no wind: a diagnostic, not the study). With foils deployed where
-    ``Hs <= 6 m`` and where they lower the power, the energy saving splits into the thrust part
-    ``T V`` and the motion-damping part ``(dR_wave - dR_wave,foils) V``. Returns one row per
-    (route key, power, sector) with its time share and its contribution to the saving, in
-    percent of the energy of the ship without foils over all samples.
+
+def climate_decomposition(
+    ship, tables, climate: dict, powers_kw: Sequence[float], model: str = MODEL_2
+) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """Energy budget of the foils over the route climate, per heading sector and speed band.
+
+    At every sample of :func:`route_climate` the ship without foils keeps its brake power and
+    its speed solves ``P_B eta_D eta_S = (R_T + dR_wind + dR_wave) V`` (as in the study, but at
+    fixed points instead of along voyages; samples with Hs > 8 m or Tp outside 3-22 s are
+    dropped). The foils are deployed where ``Hs <= 6 m`` and they lower the power; the energy
+    saving then splits into the thrust part ``T V`` and the motion-damping part
+    ``(dR_wave - dR_wave,foils) V``. Contributions are in percent of the energy of the ship
+    without foils over all samples of the route direction.
+
+    Returns
+    -------
+    sectors, bands : pandas.DataFrame
+        One row per (route key, power, heading sector), and per (route key, power, speed band).
     """
     from wavefoil_routes.constants import KNOT
-    from wavefoil_routes.ship.resistance import calm_water_resistance
+    from wavefoil_routes.ship.resistance import calm_water_resistance, speed_for_power
+    from wavefoil_routes.ship.wind import wind_resistance
 
     vmax = float(tables.ds["speed_kn"].values.max()) * KNOT
-    rows = []
+    eta = ship.propulsion.eta_d * ship.propulsion.eta_s
+    rows, band_rows = [], []
     for key, c in climate.items():
-        ok = (c.hs <= 8.0) & (c.tp >= 3.0) & (c.tp <= 22.0)
-        c = c[ok]
-        hs, tp, beta = c.hs.to_numpy(), c.tp.to_numpy(), np.radians(c.beta_deg.to_numpy())
+        c = c[(c.hs <= 8.0) & (c.tp >= 3.0) & (c.tp <= 22.0)]
+        hs, tp = c.hs.to_numpy(), c.tp.to_numpy()
+        beta = np.radians(c.beta_deg.to_numpy())
+        course = c.course_rad.to_numpy()
+        ws, wd = c.wind_speed.to_numpy(), np.radians(c.wind_dir_from.to_numpy())
         bdeg = c.beta_deg.to_numpy()
+
+        # the tables are linear in speed between their speed nodes: look the added resistance
+        # up once per node and interpolate inside the root finder (exact, and fast)
+        nodes = tables.ds["speed_kn"].values.astype(float) * KNOT
+        raw_nodes = np.stack(
+            [tables.lookup(hs, tp, beta, np.full(hs.shape, u), model)["added_resistance_n"]
+             for u in nodes]
+        )  # fmt: skip
+        cols = np.arange(hs.size)
+
+        def r_nofoil(v, course=course, ws=ws, wd=wd, raw_nodes=raw_nodes, cols=cols, nodes=nodes):
+            vc = np.clip(v, nodes[0], nodes[-1])
+            i = np.clip(np.searchsorted(nodes, vc, side="right") - 1, 0, nodes.size - 2)
+            w = (vc - nodes[i]) / (nodes[i + 1] - nodes[i])
+            raw = raw_nodes[i, cols] * (1 - w) + raw_nodes[i + 1, cols] * w
+            return calm_water_resistance(ship, v) + wind_resistance(ship, v, course, ws, wd) + raw
+
         for p in powers_kw:
-            v = _calm_speed(ship, p * 1e3, vmax)
-            rt = float(calm_water_resistance(ship, v))
-            lk = tables.lookup(hs, tp, beta, np.full(hs.shape, v), model)
+            v = speed_for_power(
+                np.full(hs.shape, p * 1e3), r_nofoil, ship.propulsion.eta_d,
+                ship.propulsion.eta_s, vmax,
+            )  # fmt: skip
+            ok = np.isfinite(v)
+            v = np.where(ok, v, vmax)
+            lk = tables.lookup(hs, tp, beta, v, model)
             th, r0 = lk["foil_thrust_n"], lk["added_resistance_n"]
             r1 = lk["added_resistance_foils_n"]
-            deploy = (hs <= 6.0) & (th + r0 - r1 > 0)
-            total = np.maximum(rt + r0, 0.0).sum()
+            gain = th + r0 - r1
+            deploy = (hs <= 6.0) & (gain > 0)
+            total = float(np.sum(np.full(hs.shape, p * 1e3 * eta)))  # sum of R V (= P eta)
             for lo, hi, name in SECTORS:
                 sec = (bdeg >= lo) & (bdeg < hi)
                 rows.append({
-                    "route_key": key, "brake_power_kw": float(p), "speed_kn": v / KNOT,
-                    "sector": name, "time_share_pct": 100 * sec.mean(),
+                    "route_key": key, "brake_power_kw": float(p), "sector": name,
+                    "time_share_pct": 100 * sec.mean(), "mean_speed_kn": _mean(v[sec]) / KNOT,
                     "mean_hs_m": _mean(hs[sec]),
                     "mean_thrust_kn": _mean(th[sec & (hs <= 6)]) / 1e3,
                     "mean_dr_kn": _mean(r0[sec]) / 1e3,
                     "mean_dr_foils_kn": _mean(r1[sec]) / 1e3,
                     "deployed_pct": 100 * _mean(deploy[sec]),
-                    "thrust_saving_pct": 100 * float(np.sum(th[deploy & sec]) / total),
-                    "damping_saving_pct": 100 * float(np.sum((r0 - r1)[deploy & sec]) / total),
-                    "negative_total_pct": 100 * _mean((rt + r0)[sec] < 0),
+                    "thrust_saving_pct": 100 * float(np.sum((th * v)[deploy & sec]) / total),
+                    "damping_saving_pct": 100 * float(np.sum(((r0 - r1) * v)[deploy & sec])
+                                                      / total),
+                    "no_speed_pct": 100 * _mean(~ok[sec]),
                 })  # fmt: skip
-    return pd.DataFrame(rows)
+            vk = v / KNOT
+            for lo, hi in SPEED_BANDS:
+                b = (vk >= lo) & (vk < hi)
+                band_rows.append({
+                    "route_key": key, "brake_power_kw": float(p), "band": (lo, hi),
+                    "time_share_pct": 100 * b.mean(),
+                    "mean_thrust_kn": _mean(th[b & (hs <= 6)]) / 1e3,
+                    "deployed_pct": 100 * _mean(deploy[b]),
+                    "saving_pct": 100 * float(np.sum((gain * v)[deploy & b]) / total),
+                })  # fmt: skip
+    return pd.DataFrame(rows), pd.DataFrame(band_rows)
 
 
 def section_climate(rep: Report, climate: dict, paper: dict, study_out: dict | None,
@@ -1048,10 +1190,13 @@ def section_climate(rep: Report, climate: dict, paper: dict, study_out: dict | N
         "Its sea states at 25 fixed points along each route, every 12 h of the study window:\n"
     )
     rows = []
+    cstats: dict = {}
     for key, c in climate.items():
         if key.endswith("reverse"):
             continue
         route = key.split()[0]
+        cstats[route] = {"hs_mean": float(c.hs.mean()), "p_hs6": 100 * float((c.hs > 6).mean()),
+                         "p_hs8": 100 * float((c.hs > 8).mean())}  # fmt: skip
         winter = c[c.month.isin([12, 1, 2])].hs.mean()
         summer = c[c.month.isin([6, 7, 8])].hs.mean()
         rows.append([
@@ -1111,36 +1256,40 @@ def section_climate(rep: Report, climate: dict, paper: dict, study_out: dict | N
     rep.add(
         markdown_table(["route direction"] + [n for _, _, n in SECTORS] + ["mean Hs [m]"], rows)
     )
-    return {}
+    return cstats
 
 
-def section_decomposition(rep: Report, dec: pd.DataFrame, study_out: dict | None) -> None:
-    rep.add("\n### 5.3 Where the saving comes from: heading sectors at fixed speed\n")
+def section_decomposition(
+    rep: Report, dec: pd.DataFrame, bands: pd.DataFrame, study_out: dict | None
+) -> None:
+    rep.add("\n### 5.3 Where the saving comes from: heading sectors and speeds\n")
     rep.add(
-        "A fixed-speed budget over the route climate of 5.1 (calm-water speed of each power, no "
-        "wind, foils deployed where Hs <= 6 m and they lower the power; "
-        "`climate_decomposition` in this script). It is not the study, but it separates the "
-        "foil thrust from the motion damping and shows which headings carry the saving. "
-        "Contributions in % of the energy of the ship without foils:\n"
+        "An energy budget over the route climate of 5.1 (`climate_decomposition` in this "
+        "script): at each sample the ship without foils keeps its power against calm-water, "
+        "wind and wave resistance (its speed drops in head seas as in the study), and the foils "
+        "are deployed where Hs <= 6 m and they lower the power. It is not the study (fixed points, "
+        "not voyages), but it splits the saving into foil thrust and motion damping and shows "
+        "which headings and speeds carry it. Contributions in % of the energy of the ship "
+        "without foils:\n"
     )
     rows = []
+    powers = sorted(dec.brake_power_kw.unique())
     for (key, p), g in dec.groupby(["route_key", "brake_power_kw"], sort=False):
-        row = [key, f"{p:g}", fmt(g.speed_kn.iloc[0], 1)]
+        row = [key, f"{p:g}"]
         for _, _, name in SECTORS:
             r = g[g.sector == name].iloc[0]
             row.append(f"{fmt(r.thrust_saving_pct)} + {fmt(r.damping_saving_pct)}")
         row.append(fmt(g.thrust_saving_pct.sum() + g.damping_saving_pct.sum()))
         if study_out is not None and key in study_out["mean2"]:
-            j = [686.0, 1225.0, 2150.0, 3724.0].index(float(p))
-            row.append(fmt(study_out["mean2"][key][j]))
+            row.append(fmt(study_out["mean2"][key][powers.index(p)]))
         else:
             row.append("-")
         rows.append(row)
     rep.add(
         markdown_table(
-            ["route direction", "P_B [kW]", "V [kn]"]
+            ["route direction", "P_B [kW]"]
             + [f"{n}: thrust + damping" for _, _, n in SECTORS]
-            + ["total [%]", "study mean [%]"],
+            + ["budget total [%]", "study mean [%]"],
             rows,
         )
     )
@@ -1149,8 +1298,8 @@ def section_decomposition(rep: Report, dec: pd.DataFrame, study_out: dict | None
     for key, gg in g.groupby("route_key", sort=False):
         for _, r in gg.iterrows():
             rows.append([key, r.sector, fmt(r.time_share_pct, 0), fmt(r.mean_hs_m, 2),
-                         fmt(r.mean_thrust_kn, 1), fmt(r.mean_dr_kn, 1), fmt(r.mean_dr_foils_kn, 1),
-                         fmt(r.deployed_pct, 0), fmt(r.negative_total_pct, 1)])  # fmt: skip
+                         fmt(r.mean_speed_kn, 1), fmt(r.mean_thrust_kn, 1), fmt(r.mean_dr_kn, 1),
+                         fmt(r.mean_dr_foils_kn, 1), fmt(r.deployed_pct, 0)])  # fmt: skip
     rep.add("\nPer sector at 2150 kW (table values averaged over the samples of the sector):\n")
     rep.add(
         markdown_table(
@@ -1159,15 +1308,33 @@ def section_decomposition(rep: Report, dec: pd.DataFrame, study_out: dict | None
                 "sector",
                 "time [%]",
                 "mean Hs [m]",
+                "mean speed [kn]",
                 "mean thrust [kN]",
                 "mean dR_wave [kN]",
                 "mean dR_wave foils [kN]",
                 "foils worth deploying [% time]",
-                "R_T + dR_wave < 0 [% time]",
             ],
             rows,
             "ll" + "r" * 7,
         )  # fmt: skip
+    )
+    rep.add(
+        "\nBy speed of the ship without foils (time share [%] / saving contribution [%] / mean "
+        "model-2 thrust where Hs <= 6 m [kN]):\n"
+    )
+    rows = []
+    for (key, p), gg in bands.groupby(["route_key", "brake_power_kw"], sort=False):
+        row = [key, f"{p:g}"]
+        for _, r in gg.iterrows():
+            row.append(f"{fmt(r.time_share_pct, 0)} / {fmt(r.saving_pct)} / "
+                       f"{fmt(r.mean_thrust_kn, 0)}")  # fmt: skip
+        rows.append(row)
+    rep.add(
+        markdown_table(
+            ["route direction", "P_B [kW]"]
+            + [f"{lo:g}-{hi:g} kn" if hi < 99 else f"> {lo:g} kn" for lo, hi in SPEED_BANDS],
+            rows,
+        )
     )
 
 
@@ -1214,7 +1381,23 @@ def following_sea_check(ship, tables) -> dict:
     return {"rows": rows, "worst_ratio": worst, "hs": hs, "tp": tp}
 
 
-def section_findings(rep: Report, fs: dict, study_out: dict | None, failures) -> None:
+def damping_abaft_check(tables) -> dict:
+    """Reduction of the added resistance by the foils at each table heading (Hs 3, Tp 9, 12 kn)."""
+    from wavefoil_routes.constants import KNOT
+
+    out = {}
+    for h in tables.ds["heading_deg"].values.astype(float):
+        lk = tables.lookup(3.0, 9.0, np.radians(h), 12.0 * KNOT)
+        out[float(h)] = (
+            float(lk["added_resistance_n"]) / 1e3,
+            float(lk["added_resistance_foils_n"]) / 1e3,
+        )
+    return out
+
+
+def section_findings(
+    rep: Report, fs: dict, study_out: dict | None, failures, facts: dict, damping: dict
+) -> None:
     rep.add("## 6. Checks, and findings that need work in other modules\n")
     rep.add(
         f"**Added resistance in following seas** (Hs {fs['hs']} m, Tp {fs['tp']} s), computed "
@@ -1256,8 +1439,88 @@ def section_findings(rep: Report, fs: dict, study_out: dict | None, failures) ->
             n += 1
             rep.add(
                 f"\n**{n}. Mean saving does not fall with brake power** on: {', '.join(bad)} "
-                "(section 4). The sector budget of 5.3 shows which headings carry it.\n"
+                "(section 4). Budget of 5.3 split at 9 kn (speed of the ship without foils):\n"
             )
+            bands = facts.get("bands")
+            rows = []
+            for key in bad:
+                g = bands[bands.route_key == key] if bands is not None else pd.DataFrame()
+                for p, gg in g.groupby("brake_power_kw"):
+                    slow = gg[[b[1] <= 9.0 for b in gg.band]]
+                    fast = gg[[b[0] >= 9.0 for b in gg.band]]
+                    rows.append([
+                        key, f"{p:g}", fmt(slow.time_share_pct.sum(), 0),
+                        fmt(slow.saving_pct.sum()), fmt(fast.saving_pct.sum()),
+                        fmt(gg.saving_pct.sum()), fmt(study_out["mean2"][key][
+                            [686.0, 1225.0, 2150.0, 3724.0].index(float(p))]),
+                    ])  # fmt: skip
+            rep.add(
+                markdown_table(
+                    [
+                        "route direction",
+                        "P_B [kW]",
+                        "time below 9 kn [%]",
+                        "saving from < 9 kn [%]",
+                        "saving from >= 9 kn [%]",
+                        "budget [%]",
+                        "study [%]",
+                    ],
+                    rows,
+                )  # fmt: skip
+            )
+            st = (facts.get("foil") or {}).get("stats", {})
+            if st:
+                rep.add(
+                    "\nThe saving of the lowest power is held down by the time the ship spends "
+                    "slow in head seas, where our model-2 thrust is small: at Hs 4.5 m, Tp 9.1 s "
+                    "it is "
+                    + ", ".join(f"{st[v]['thrust_lb_kn']:.1f}" for v in sorted(st))
+                    + " kN at "
+                    + "/".join(f"{v:g}" for v in sorted(st))
+                    + " kn (section 3), "
+                    "while the paper's model 2 gives its largest thrust at the lowest speeds "
+                    "('questionably high', Fig. 10). The paper's fall of the saving from 686 to "
+                    "1225 kW rests on that low-speed thrust; ours does not have it, because our "
+                    "L-B returns the static coefficients beyond 45 deg. No constant was changed "
+                    "to restore it.\n"
+                )
+    abaft = {h: v for h, v in damping.items() if h <= 90.0}
+    if abaft and all(abs(a - b) < 1e-9 for a, b in abaft.values()):
+        n += 1
+        rows = [[f"{h:g}", fmt(a, 1), fmt(b, 1)] for h, (a, b) in sorted(damping.items())]
+        rep.add(
+            f"\n**{n}. The foils cannot reduce the added resistance in beam, quartering or "
+            "following seas (seakeeping).** `seakeeping.added_resistance.gerritsma_beukelman` "
+            "returns 0 wherever cos(beta) >= 0 (its prefactor changes sign and diverges as "
+            "omega_e -> 0), so abaft the beam only the reflection term remains, which does not "
+            "see the motions: with and without foils are identical there. Tables at Hs 3 m, "
+            "Tp 9 s, 12 kn [kN]:\n"
+        )
+        rep.add(markdown_table(["heading [deg]", "dR_wave no foils", "dR_wave foils"], rows))
+        rep.add(
+            "\nThis is why our zero-thrust savings (Table 5) vanish on the directions that meet "
+            "mostly following seas, while the paper (VERES, pressure integration) has 3-4 % on "
+            "every direction. A motion part for waves from abaft the beam (e.g. the pressure "
+            "integration of Faltinsen et al. 1980, or Salvesen's formula) needs its own issue.\n"
+        )
+    st = (facts.get("foil") or {}).get("stats", {})
+    s0 = st.get(0.0)
+    if s0 and s0["fc_min_lb_kn"] < 5 * min(s0["fc_min_qs_kn"], -1.0):
+        n += 1
+        rep.add(
+            f"\n**{n}. L-B chordwise force spikes at near-zero inflow (foil).** At 0 kn (Hs 4.5 "
+            f"m, Tp 9.1 s, head seas) the innermost port section's L-B chordwise force reaches "
+            f"{s0['fc_min_lb_kn']:.0f} kN in a single step at an inflow speed of "
+            f"{s0['uin_at_lb_min']:.2f} m/s, where the quasi-static model gives "
+            f"{s0['fc_min_qs_kn']:.1f} kN at its most negative; the angle of attack swings by "
+            f"tens of degrees in one step (dt = {s0['dt_s']:.2f} s) as the relative flow passes "
+            "near zero. These spikes make our L-B mean thrust at 0 kn "
+            f"{s0['thrust_lb_kn']:.1f} kN (paper: 'questionably high', i.e. positive). "
+            "Reproduction: `section_time_series(ship, 4.5, 9.1, 0.0)` in docs/make_report.py, "
+            "then the argmin of `fc_n['leishman-beddoes']`. It matters little for the route "
+            "results (the ship rarely sails below 3 kn) but the impulsive/pitch-rate terms at "
+            "vanishing U and the time step there deserve a look by the foil module.\n"
+        )
     if n == 0:
         rep.add("\nNo check failed.\n")
 
@@ -1289,6 +1552,109 @@ def section_additions(rep: Report, res) -> None:
 # ============================================================================================
 # Main
 # ============================================================================================
+
+
+def _range(values) -> str:
+    v = np.asarray([x for x in values if x is not None and np.isfinite(x)], dtype=float)
+    return "-" if v.size == 0 else f"{v.min():.1f}-{v.max():.1f}"
+
+
+def _cells(d: dict) -> list[float]:
+    return [x for vals in d.values() for x in vals]
+
+
+def section_summary(rep: Report, f: dict, paper: dict) -> None:
+    """The comparison at a glance, with the measured cause of each difference."""
+    pt = paper["tables"]
+    so = f.get("study") or {}
+    rows = []
+    pb = f["calm"]["pb_kw"]
+    rows.append([
+        "calm-water P_B at 10/12/14/16 kn [kW]", "686/1225/2150/3724",
+        "/".join(f"{x:.0f}" for x in pb),
+        "Hollenbach variant and CB choice (docs/calm_water.md); no fudge factor",
+    ])  # fmt: skip
+    hs = f["calm"]["hydrostatics"]
+    rows.append([
+        "hull volume / wetted surface [m3 / m2]", "7706 / 2589",
+        f"{hs['volume_m3']:.0f} / {hs['wetted_surface_m2']:.0f}",
+        "our hull is generated from the particulars (lines not public); section 1",
+    ])  # fmt: skip
+    pc = f["raos"]["peak_change_pct"]
+    rows.append([
+        "Fig. 7: foil effect on RAO peaks at 0 / 18 kn", "none / significant",
+        f"heave {pc[(0.0, 'heave_amp')]:.0f} / {pc[(18.0, 'heave_amp')]:.0f} %, pitch "
+        f"{pc[(0.0, 'pitch_amp')]:.0f} / {pc[(18.0, 'pitch_amp')]:.0f} %",
+        "same linear foil model as VERES; agrees in kind",
+    ])  # fmt: skip
+    rows.append([
+        "Fig. 8: Tp of largest added resistance, 12 kn [s]", "9.1",
+        f"{f['fig8']['tp_peak_12kn']:.2f}",
+        "our strip theory on the generated hull; section 2",
+    ])  # fmt: skip
+    st = f["foil"]["stats"]
+    rows.append([
+        "Figs. 10-11: L-B thrust at 0 / 3 kn, Hs 4.5 m [kN]", "questionably high / large",
+        f"{st[0.0]['thrust_lb_kn']:.1f} / {st[3.0]['thrust_lb_kn']:.1f}",
+        f"our L-B returns the static table beyond 45 deg (docs/foil_model.md); abs(alpha) > 45 "
+        f"deg {st[0.0]['above45_pct']:.0f} % / {st[3.0]['above45_pct']:.0f} % of the time",
+    ])  # fmt: skip
+    rows.append([
+        "Fig. 11: quasi-static mean thrust at 3 kn [kN]", "negative",
+        f"{st[3.0]['thrust_qs_kn']:.1f}", "static CC < 0 at 29-49 deg; agrees in kind",
+    ])  # fmt: skip
+    if so:
+        m2 = so["mean2"]
+        head = m2.get("A forward", [np.nan] * 4)[2]
+        rows.append([
+            "headline: Orkney - Iceland, 2150 kW [%]", "22", fmt(head),
+            "thrust against heading and at low speed (5.3), hindcast (5.1-5.2)",
+        ])  # fmt: skip
+        rows.append([
+            "Table 4: mean saving, 16 cells [%]", _range(_cells(pt["table4"]["values"])),
+            _range(_cells(m2)), "as above",
+        ])  # fmt: skip
+        rows.append([
+            "Table 5: zero-thrust saving [%]", _range(_cells(pt["table5"]["values"])),
+            _range(_cells(so["zero"])),
+            "damping acts in head and bow seas only; direction mix (5.2)",
+        ])  # fmt: skip
+        n = f["n_voyages"]
+        ab = [100 * a / (n + a) for a in _cells(so["aborted"])]
+        abp = [100 * a / (1000 + a) for a in _cells(pt["table6"]["values"])]
+        rows.append([
+            "Table 6: draws aborted [% of draws]", _range(abp), _range(ab),
+            "storm frequency of the synthetic sample (5.1)",
+        ])  # fmt: skip
+        rows.append([
+            "Table 7: time retracted [%]", _range(_cells(pt["table7"]["values"])),
+            _range(_cells(so["retracted"])),
+            "our foils cost power in beam, stern-quartering and small seas (5.3)",
+        ])  # fmt: skip
+        rows.append([
+            "Table 8: time a section is out of water [%]",
+            f"{min(_cells(pt['table8']['values'])):.2f}-{max(_cells(pt['table8']['values'])):.2f}",
+            f"{min(_cells(so['emerged'])):.2f}-{max(_cells(so['emerged'])):.2f}",
+            "foil depth is not in the paper; ours assumes the root 4.5 m down (docs/seakeeping.md)",
+        ])  # fmt: skip
+        dec = [k for k, ok in so["decreasing"].items() if ok]
+        rows.append([
+            "mean saving falls with power (model 2)", "all 4 directions",
+            f"{len(dec)} of {len(so['decreasing'])}",
+            "see section 4 and 5.3 (speed bands)",
+        ])  # fmt: skip
+    conv = (f.get("hist") or {}).get("conv_rows")
+    if conv:
+        a = next((r for r in conv if r[0] == "A forward"), None)
+        if a is not None:
+            rows.append([
+                "Fig. 21: mean @100 voyages vs final, A forward 2150 kW [%]", "minimal change",
+                f"{a[1]} vs {a[4]} (SEM @100: {a[6]})", "agrees",
+            ])  # fmt: skip
+    rep.add("## Summary\n")
+    rep.add(markdown_table(["item", "paper", "ours", "main cause of the difference"], rows,
+                           "llll"))  # fmt: skip
+    rep.add("")
 
 
 def _header(rep: Report, args, meta: dict, tables_source: str, n_voyages: int) -> None:
@@ -1350,11 +1716,17 @@ def main(argv: Sequence[str] | None = None) -> int:
         tables = PerformanceTables.open(ship)
     body = Report(args.out_dir)  # sections first, header last (it needs the run facts)
 
-    timed(body, "calm water", lambda: section_calm_water(body, ship, paper))
-    timed(body, "Fig. 7", lambda: section_raos(body, ship, paper))
-    timed(body, "Fig. 8", lambda: section_added_resistance(body, ship, paper, tables))
-    timed(body, "Figs. 10-13", lambda: section_foil_forces(body, ship, paper, tables))
+    facts: dict = {}
+    facts["calm"] = timed(body, "calm water", lambda: section_calm_water(body, ship, paper))
+    facts["raos"] = timed(body, "Fig. 7", lambda: section_raos(body, ship, paper))
+    facts["fig8"] = timed(
+        body, "Fig. 8", lambda: section_added_resistance(body, ship, paper, tables)
+    )
+    facts["foil"] = timed(
+        body, "Figs. 10-13", lambda: section_foil_forces(body, ship, paper, tables)
+    )
     timed(body, "Figs. 14-16", lambda: section_thrust_power(body, ship, paper, tables))
+    timed(body, "thrust vs heading", lambda: section_thrust_heading(body, ship, tables))
 
     failures: list = []
     if args.reuse_results is not None:
@@ -1364,24 +1736,33 @@ def main(argv: Sequence[str] | None = None) -> int:
         res, failures = timed(
             body,
             "study",
-            lambda: run_paper_study(
-                args.n_voyages, args.jobs, tables, args.keep_results
-            ),  # fmt: skip
+            lambda: run_paper_study(args.n_voyages, args.jobs, tables, args.keep_results),
         )
         n_voy = args.n_voyages
-    study_out = timed(body, "Tables 4-8",
-                      lambda: section_study_tables(body, res, paper, failures, n_voy))  # fmt: skip
-    timed(body, "Figs. 17-21", lambda: section_histograms(body, res, paper, study_out))
+    facts["n_voyages"] = n_voy
+    study_out = timed(
+        body, "Tables 4-8", lambda: section_study_tables(body, res, paper, failures, n_voy)
+    )
+    facts["study"] = study_out
+    facts["hist"] = timed(
+        body, "Figs. 17-21", lambda: section_histograms(body, res, paper, study_out)
+    )
     climate = timed(body, "route climate", route_climate)
-    timed(body, "climate tables", lambda: section_climate(body, climate, paper, study_out, n_voy))
-    dec = timed(body, "decomposition", lambda: climate_decomposition(
-        ship, tables, climate, [float(p) for p in paper["brake_power_kw"]]))  # fmt: skip
-    section_decomposition(body, dec, study_out)
+    facts["climate"] = timed(
+        body, "climate tables", lambda: section_climate(body, climate, paper, study_out, n_voy)
+    )
+    powers = [float(p) for p in paper["brake_power_kw"]]
+    dec, bands = timed(
+        body, "decomposition", lambda: climate_decomposition(ship, tables, climate, powers)
+    )
+    section_decomposition(body, dec, bands, study_out)
+    facts["bands"] = bands
     fs = timed(body, "following seas", lambda: following_sea_check(ship, tables))
-    section_findings(body, fs, study_out, failures)
+    section_findings(body, fs, study_out, failures, facts, damping_abaft_check(tables))
     section_additions(body, res)
 
     _header(rep, args, res.meta, getattr(tables, "source", "?"), n_voy)
+    section_summary(rep, facts, paper)
     rep.parts += body.parts
     rep.figures += body.figures
     total = time.perf_counter() - t_start

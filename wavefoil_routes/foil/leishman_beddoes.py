@@ -567,10 +567,18 @@ def _lb_block(
             af = cnpr * inv_cna
             afa = abs(af)
             sf = 1.0 if af >= 0.0 else -1.0
-            fp = _interp(dyn, 0, afa, inv_h, ndyn)
-            rp = _interp(dyn, 1, afa, inv_h, ndyn)
-            rn = sf * _interp(dyn, 2, afa, inv_h, ndyn)
-            rc = _interp(dyn, 3, afa, inv_h, ndyn)
+            # static curves at |a_f| (one index for the four rows; clamped at the last node)
+            tt = afa * inv_h
+            ii = int(tt)
+            if ii >= ndyn - 1:
+                ii = ndyn - 2
+                tt = 1.0
+            else:
+                tt -= ii
+            fp = dyn[0, ii] + tt * (dyn[0, ii + 1] - dyn[0, ii])
+            rp = dyn[1, ii] + tt * (dyn[1, ii + 1] - dyn[1, ii])
+            rn = sf * (dyn[2, ii] + tt * (dyn[2, ii + 1] - dyn[2, ii]))
+            rc = dyn[3, ii] + tt * (dyn[3, ii + 1] - dyn[3, ii])
             if fresh:
                 st[_FP, b] = fp
                 st[_RP, b] = rp

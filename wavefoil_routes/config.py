@@ -430,6 +430,9 @@ class TablesConfig(StrictModel):
         150.0, ge=10, le=5000, description="Record length per sea state in peak periods [-]"
     )
     record_min_s: float = Field(600.0, ge=0, le=36000, description="Shortest record [s]")
+    record_encounter_cap: float = Field(
+        3.0, ge=1, le=20, description="Record counts encounter periods of the peak, <= this x Tp"
+    )
     n_realisations: int = Field(
         1, ge=1, le=200, description="Independent realisations the record is split into [-]"
     )

@@ -23,7 +23,10 @@ the default is one.
 Time base of a case (deterministic in the case's values, so any sub-grid reproduces it):
 ``dt = min(max_step_s, T_e / steps_per_encounter_period, max_semichords_per_step c_min /
 (2 (U + 2 m/s)))`` with ``T_e`` the shortest encounter period of the components up to 2.5
-omega_p, and a record of ``max(record_min_s, record_peak_periods Tp)``.
+omega_p, and a record of ``max(record_min_s, record_peak_periods T_ref)`` with ``T_ref`` the
+encounter period of the spectral peak, but no shorter than Tp and no longer than
+``record_encounter_cap`` Tp: in following and quartering seas at speed the peak is met slowly,
+and a record counted in peak periods would hold few encounters (seed scatter, docs/tables.md).
 """
 
 from __future__ import annotations
@@ -87,7 +90,9 @@ def time_base(
         2 * np.pi / (we * settings.steps_per_encounter_period),
         settings.max_semichords_per_step * chord_min_m / (2 * (speed_m_s + U_ORBITAL_REF_M_S)),
     )
-    record = max(settings.record_min_s, settings.record_peak_periods * tp_s)
+    wep = abs(wp - wp**2 / G * speed_m_s * np.cos(heading_rad))  # encounter peak frequency
+    t_ref = min(max(2 * np.pi / max(wep, 1e-12), tp_s), settings.record_encounter_cap * tp_s)
+    record = max(settings.record_min_s, settings.record_peak_periods * t_ref)
     return float(dt), int(math.ceil(record / dt))
 
 

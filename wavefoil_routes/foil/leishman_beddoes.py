@@ -982,7 +982,8 @@ def leishman_beddoes(
         integer that keeps ``2 U dt / (m c)`` at or below this value over the batch; the inputs
         are interpolated linearly (angles the short way round) and the output is returned at
         the input steps. Lets a coarse input record run the model at a converged step
-        (docs/foil_model.md, "Time step"). None: one model step per input step.
+        (docs/foil_model.md, "Time step"). None: one model step per input step. Use the same
+        setting for every chunk of a record.
 
     Returns
     -------

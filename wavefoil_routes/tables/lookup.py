@@ -141,6 +141,26 @@ class PerformanceTables:
         }
 
     @property
+    def hs_nodes_m(self) -> NDArray:
+        """Significant-wave-height nodes. [m]"""
+        return self._hs.copy()
+
+    @property
+    def tp_nodes_s(self) -> NDArray:
+        """Peak-period nodes. [s]"""
+        return self._tp.copy()
+
+    @property
+    def heading_nodes_rad(self) -> NDArray:
+        """Relative-heading nodes, 0..pi. [rad]"""
+        return self._head.copy()
+
+    @property
+    def speed_nodes_m_s(self) -> NDArray:
+        """Ship-speed nodes. [m/s]"""
+        return self._speed.copy()
+
+    @property
     def thrust_models(self) -> list[str]:
         """Thrust models the table holds."""
         return list(self._thrust)

@@ -203,3 +203,15 @@ def test_table_has_provenance_units_and_named_dims(ship, tiny_tables):
     assert ds.attrs["ship_config_hash"] == config_hash(ship)
     assert ds.attrs["package_version"] == __version__
     assert ds.attrs["seed"] == 20000101
+
+
+def test_short_crested_sea_runs_and_spreads_the_head_sea_resistance(ship):
+    """cos-2s spreading (s = 1): the head-sea QTF is near its largest over heading, so spreading
+    energy to other headings lowers the head-sea added resistance; the thrust stays finite and
+    of the long-crested order (the spread sea has less vertical excitation at the bow)."""
+    lc = TablesConfig(record_peak_periods=20, n_omega_hydro=80)
+    sc = lc.model_copy(update={"spreading_s": 1.0})
+    a = direct_sea_state(ship, 3.0, 9.0, np.pi, 12 * KNOT, lc, models=(QS,))
+    b = direct_sea_state(ship, 3.0, 9.0, np.pi, 12 * KNOT, sc, models=(QS,))
+    assert 0 < b["added_resistance_n"] < a["added_resistance_n"]
+    assert 0.2 < b["foil_thrust_n"][QS] / a["foil_thrust_n"][QS] < 1.5

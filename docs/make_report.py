@@ -563,6 +563,46 @@ def section_time_series(ship, hs_m: float, tp_s: float, speed_kn: float, heading
     return out
 
 
+def _linear_thrust_check(ship, r: dict, speed_kn: float, tp_s: float) -> dict:
+    """Thin-airfoil chordwise force of the innermost port section over its attached-flow steps."""
+    from wavefoil_routes.constants import RHO_WATER
+    from wavefoil_routes.foil import helmbold_lift_slope, load_section
+    from wavefoil_routes.foil.geometry import foil_sections
+    from wavefoil_routes.tables.build import _foil_spec, _geometry
+
+    geom = _geometry(ship)
+    spec = _foil_spec(ship)
+    fs = foil_sections(ship)
+    k = int(np.flatnonzero((fs.side == 1) & (fs.section == 0))[0])
+    area = float(geom.width_m[k] * geom.chord_m[k])
+    sec = load_section(spec.section, spec.reynolds_number)
+    cd0 = float(np.interp(0.0, sec.alpha_deg, sec.cd))
+    ar = float(geom.aspect_ratio)
+    a = float(helmbold_lift_slope(ar))
+    al, u, wet = r["alpha_rad"], r["uin_m_s"], r["wet"]
+    sel = wet & (np.abs(al) < np.radians(10.0))
+    ct = a * al[sel] ** 2 * (1 - a / (np.pi * ar)) - cd0
+    f_lin = 0.5 * RHO_WATER * u[sel] ** 2 * area * ct
+    from wavefoil_routes.constants import KNOT, G
+    from wavefoil_routes.seakeeping.foil_lift import theodorsen
+
+    v = speed_kn * KNOT
+    wp = 2 * np.pi / tp_s
+    we = wp + wp**2 * v / G  # head seas
+    kred = we * float(geom.chord_m[k]) / (2 * v)
+    return {
+        "k": kred,
+        "c2": float(np.abs(theodorsen(kred)) ** 2),
+        "share_pct": 100 * _mean(sel[wet]),
+        "slope": a,
+        "ar": ar,
+        "cd0": cd0,
+        "linear_kn": _mean(f_lin) / 1e3,
+        "qs_kn": _mean(r["fc_n"][MODEL_1][sel]) / 1e3,
+        "lb_kn": _mean(r["fc_n"][MODEL_2][sel]) / 1e3,
+    }
+
+
 def section_foil_forces(rep: Report, ship, paper: dict, tables) -> dict:
     from wavefoil_routes.constants import KNOT
 
@@ -670,6 +710,22 @@ def section_foil_forces(rep: Report, ship, paper: dict, tables) -> dict:
             ],
             rows,
         )  # fmt: skip
+    )
+    lin = _linear_thrust_check(ship, results[9.0], 9.0, tp)
+    rep.add(
+        "\nIndependent check of the attached-flow chordwise force (innermost port section, 9 kn, "
+        f"steps with abs(alpha) < 10 deg, {lin['share_pct']:.0f} % of the wet time): thin-airfoil "
+        "leading-edge suction with Helmbold's finite-span slope, "
+        "`1/2 rho U^2 A (a alpha^2 (1 - a/(pi AR)) - CD0)` with a = "
+        f"{lin['slope']:.2f}/rad, AR = {lin['ar']:.2f}, CD0 = {lin['cd0']:.4f}, gives "
+        f"{lin['linear_kn']:.2f} kN on average; the quasi-static model gives "
+        f"{lin['qs_kn']:.2f} kN and L-B {lin['lb_kn']:.2f} kN on the same steps. L-B's attached "
+        "flow carries the lag of the circulation: for a plunging plate Garrick (1936) gives the "
+        "mean thrust as the quasi-steady value times |C(k)|^2 = F^2 + G^2, which is "
+        f"{lin['c2']:.2f} at the reduced frequency of the spectral peak (k = {lin['k']:.2f}); "
+        f"the L-B / quasi-static ratio here is {lin['lb_kn'] / lin['qs_kn']:.2f}. So model 2 "
+        "gives about half the thrust of model 1 in attached flow for a sound reason, as the "
+        "paper also found (its Fig. 13).\n"
     )
     rep.figure(fig, "fig10_13_section_forces",
                "Angle of attack and chordwise force of the innermost port section")  # fmt: skip
@@ -892,6 +948,25 @@ def section_study_tables(rep: Report, res, paper: dict, failures, n_voyages: int
     for p in powers:
         header += [f"{p:g} kW model 1", f"{p:g} kW model 2"]
     rep.add(markdown_table(header, rows))
+    plt = _plt()
+    fig, axes = plt.subplots(1, 4, figsize=(13, 3.4), sharey=True)
+    for ax, key in zip(axes, ROUTE_KEYS, strict=True):
+        ax.plot(powers, pt["table4"]["values"][key], "ks-", label="paper, model 2")
+        ax.plot(powers, pt["table5"]["values"][key], "k^:", label="paper, zero thrust")
+        if key in mean2:
+            err = np.abs(np.array([lo2[key], hi2[key]]) - np.array(mean2[key])[None, :])
+            ax.errorbar(powers, mean2[key], yerr=err, fmt="o-", color="C0", capsize=3,
+                        label="ours, model 2 (95 % CI)")  # fmt: skip
+            ax.plot(powers, mean1.get(key, [np.nan] * 4), "o--", color="C1", label="ours, model 1")
+            ax.plot(powers, zero.get(key, [np.nan] * 4), "^:", color="C2",
+                    label="ours, zero thrust")  # fmt: skip
+        ax.set_title(names.get(key, key), fontsize=9)
+        ax.set_xlabel("brake power without foils [kW]")
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel("mean fuel saving [%]")
+    axes[0].legend(fontsize=7)
+    fig.tight_layout()
+    rep.figure(fig, "savings_vs_power", "Mean fuel saving against brake power, ours and the paper")
     # fall with power
     rep.add("\n### Does the mean saving fall with brake power?\n")
     rows = []
@@ -1053,6 +1128,9 @@ def route_climate(study_file: Path = STUDY_FILE, n_points: int = 25, every_h: in
                         (times.astype("datetime64[M]").astype(int) % 12 + 1)[:, None],
                         sea["hs"].shape).ravel(),
                     "length_nm": np.full(n, route.length_m / 1852.0),
+                    "point": np.broadcast_to(np.arange(n_points)[None, :],
+                                             sea["hs"].shape).ravel(),
+                    "wave_dir_from": sea["wave_dir_from"].ravel(),
                 })  # fmt: skip
     finally:
         hc.close()
@@ -1256,6 +1334,45 @@ def section_climate(rep: Report, climate: dict, paper: dict, study_out: dict | N
     rep.add(
         markdown_table(["route direction"] + [n for _, _, n in SECTORS] + ["mean Hs [m]"], rows)
     )
+    ref = paper.get("reference_climate")
+    b = climate.get("B forward")
+    if ref is not None and b is not None:
+        from wavefoil_routes.voyage.simulate import relative_wave_heading
+
+        lows = np.asarray(ref["mwd_bin_low_deg"], float)
+        first = b[b.point == 0]
+        ours = np.histogram(first.wave_dir_from % 360.0, bins=np.append(lows, 360.0))[0]
+        ours = 100.0 * ours / max(ours.sum(), 1)
+        big = first[first.hs >= 2.566]
+        ours_big = np.histogram(big.wave_dir_from % 360.0, bins=np.append(lows, 360.0))[0]
+        ours_big = 100.0 * ours_big / max(ours_big.sum(), 1)
+        rows = [
+            ["ERA5 point (real), all Hs"] + [fmt(x, 0) for x in ref["mwd_pct_all"]],
+            ["ERA5 point (real), Hs >= 2.6 m"] + [fmt(x, 0) for x in ref["mwd_pct_hs_above_2_6"]],
+            ["our sample at route B's start, all Hs"] + [fmt(x, 0) for x in ours],
+            ["our sample at route B's start, Hs >= 2.6 m"] + [fmt(x, 0) for x in ours_big],
+        ]
+        rep.add(
+            "\nMean wave direction (coming from) near route B's start: our sample at 43.14 N "
+            "9.58 W against a real ERA5 point series about 220 km south (probably 41.15 N "
+            "9.58 W, 1940-2024; docs/paper_values.yaml `reference_climate`), share of time per "
+            "30-degree bin [%]:\n"
+        )
+        rep.add(markdown_table(["series"] + [f"{x:g}-{x + 30:g}" for x in lows], rows))
+        course = float(first.course_rad.iloc[0])
+        centres = np.radians(lows + 15.0)
+        rows = []
+        for label, dist in (("ERA5 point", np.asarray(ref["mwd_pct_hs_above_2_6"], float)),
+                            ("our sample", ours_big)):  # fmt: skip
+            for d_name, c in (("northbound", course), ("southbound", course + np.pi)):
+                beta = np.degrees(relative_wave_heading(c, centres))
+                shares = [float(np.sum(dist[(beta >= lo) & (beta < hi)])) for lo, hi, _ in SECTORS]
+                rows.append([f"{label}, {d_name}"] + [fmt(x, 0) for x in shares])
+        rep.add(
+            f"\nThe heading mix this gives at route B's start (course {np.degrees(course):.0f} deg "
+            "northbound; bin centres; Hs >= 2.6 m) [% time]:\n"
+        )
+        rep.add(markdown_table(["direction source"] + [n for _, _, n in SECTORS], rows))
     return cstats
 
 
@@ -1544,8 +1661,13 @@ def section_additions(rep: Report, res) -> None:
         "* **Open models and data.** The strip theory, foil models, tables and hindcast reader are "
         "open; any ship (offsets or particulars), section (CSV), route (waypoints) or hindcast "
         "(ERA5, ERA-Interim, CMEMS) can be studied, and the tables record their provenance.\n"
+        "* **New diagnostics.** Thrust and motion damping against wave heading (section 3), "
+        "and an energy budget of the saving by heading sector and by speed (5.3), which the "
+        "paper's route tables cannot show; the checks of section 6 run on every regeneration.\n"
         "* **Reproducibility.** One seed decides every voyage; results do not depend on the "
         "number of workers; this report regenerates with `make report`.\n"
+        "\nNot reproduced: model 3 of the paper (two-way coupled time-domain motions with "
+        "dynamic stall, VeSim) is not implemented.\n"
     )
 
 

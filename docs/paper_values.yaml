@@ -95,3 +95,19 @@ figures:
   fig21: >-
     Orkney - Iceland, 2150 kW: going from 100 to 1000 voyages changes the mean saving minimally;
     100 voyages are enough for a reasonably converged mean.
+# Not from the route study: a real wave-direction climate near route B's start, to measure the
+# direction mix of our synthetic hindcast sample against. Source: ERA5 hourly point series of
+# about 85 years (1940-2024), probable location 41.148 N 9.582 W off Leixoes/Porto, about 220 km
+# south of route B's start; joint Hs-mwd table (section E) of ricbencar/wave-wind-statistics
+# (MIT), as described in ../shared/reference/metocean/CLIMATE.md section 2a. Percent of time per
+# 30-degree bin of mean wave direction (coming from, degrees true), summed over all Hs rows, and
+# over the rows with Hs >= 2.566 m.
+reference_climate:
+  source: >-
+    ERA5 hourly point series, probable location 41.148 N 9.582 W (ricbencar/wave-wind-statistics,
+    report section E: joint distribution of swh and mwd), via CLIMATE.md section 2a
+  lat: 41.148
+  lon: -9.582
+  mwd_bin_low_deg: [0, 30, 60, 90, 120, 150, 180, 210, 240, 270, 300, 330]
+  mwd_pct_all: [1.75, 0.14, 0.06, 0.05, 0.09, 0.28, 0.97, 2.68, 7.21, 24.07, 37.26, 25.44]
+  mwd_pct_hs_above_2_6: [1.72, 0.01, 0.01, 0.02, 0.04, 0.42, 1.54, 4.17, 10.28, 28.13, 34.65, 18.99]

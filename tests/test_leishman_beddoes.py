@@ -12,7 +12,7 @@ from scipy.special import j0, j1, y0, y1
 
 from wavefoil_routes.errors import NotImplementedPhysicsError, UserInputError
 from wavefoil_routes.foil.airfoil import SectionTable, load_section
-from wavefoil_routes.foil.forces import ForceStats
+from wavefoil_routes.foil.forces import ForceCoefficients, ForceStats
 from wavefoil_routes.foil.leishman_beddoes import (
     LBConstants,
     LBState,
@@ -160,7 +160,8 @@ def test_symmetry_alpha_sign():
 
 def test_batch_equals_single_and_chunks_equal_whole():
     """Each section of a batch gives exactly the numbers it gives alone, and a record cut in
-    chunks (state carried over) gives the same as one call."""
+    chunks (state carried over), the parallel kernel and writing into given arrays all give the
+    same numbers as one call."""
     alpha, speed, q = _random_inputs()
     chord = np.array([2.0, 2.2, 2.4, 2.6, 2.8, 3.0, 3.2])
     full = leishman_beddoes(alpha, speed, 0.04, chord, SEC, 6.54, pitch_rate_rad_s=q)
@@ -180,6 +181,12 @@ def test_batch_equals_single_and_chunks_equal_whole():
     np.testing.assert_array_equal(np.vstack([p.cc for p in parts]), full.cc)
     par = leishman_beddoes(alpha, speed, 0.04, chord, SEC, 6.54, pitch_rate_rad_s=q, parallel=True)
     np.testing.assert_array_equal(par.cn, full.cn)
+    buf = ForceCoefficients(*(np.full(alpha.shape, np.nan) for _ in range(4)))
+    got = leishman_beddoes(alpha, speed, 0.04, chord, SEC, 6.54, pitch_rate_rad_s=q, out=buf)
+    assert got is buf
+    np.testing.assert_array_equal(buf.cd, full.cd)
+    with pytest.raises(UserInputError, match="out arrays"):
+        leishman_beddoes(alpha, speed, 0.04, chord, SEC, 6.54, out=buf[:10])
 
 
 def test_out_of_water_zero_force_and_restart():

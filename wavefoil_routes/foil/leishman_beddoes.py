@@ -943,6 +943,7 @@ def leishman_beddoes(
     reynolds_number: float | None = None,
     parallel: bool = False,
     max_step_semichords: float | None = None,
+    out: ForceCoefficients | None = None,
 ) -> ForceCoefficients:
     """Leishman-Beddoes dynamic-stall force coefficients of a batch of sections.
 
@@ -984,6 +985,9 @@ def leishman_beddoes(
         the input steps. Lets a coarse input record run the model at a converged step
         (docs/foil_model.md, "Time step"). None: one model step per input step. Use the same
         setting for every chunk of a record.
+    out
+        Arrays to write into (float64, C-contiguous, ``[n_steps, n_batch]``), e.g. to reuse
+        them from chunk to chunk; None allocates new ones.
 
     Returns
     -------
@@ -999,13 +1003,26 @@ def leishman_beddoes(
         m = _substeps(speed, chord, dt, max_step_semichords)
         alpha, speed, q, wet, idx = _refine_inputs(alpha, speed, q, has_q, wet, has_wet, state, m)
         dt = dt / m
-    out = [np.empty(alpha.shape) for _ in range(4)]
+    given = out
+    if given is None or idx is not None:
+        out = [np.empty(alpha.shape) for _ in range(4)]
+    else:
+        out = [given.cn, given.cc, given.cl, given.cd]
+        for x in out:
+            if x.shape != alpha.shape or x.dtype != np.float64 or not x.flags.c_contiguous:
+                raise UserInputError(
+                    f"out arrays must be float64, C-contiguous, shape {alpha.shape}"
+                )
     fn = _lb_parallel if parallel else _lb_serial
     fn(alpha, speed, q, has_q, wet, has_wet, dt, chord, kh, inv_pia, par, data.dyn, data.stat,
        state.values, 0, *out, np.zeros((N_ACC, 1)))  # fmt: skip
     if idx is not None:
         out = [x[idx] for x in out]
-    return ForceCoefficients(*out)
+        if given is not None:
+            for dst, src in zip((given.cn, given.cc, given.cl, given.cd), out, strict=True):
+                dst[...] = src
+            return given
+    return given if given is not None else ForceCoefficients(*out)
 
 
 def leishman_beddoes_stats(

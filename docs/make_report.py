@@ -433,12 +433,31 @@ def _fig8_data(ship, hs_list, tp_grid, speeds_kn, tp_fixed=9.1, speed_fixed_kn=1
     return sp / KNOT, tp, r0[:, 0, :], r1[:, 0, :]  # (n_tp, n_speed) per Hs^2 [N/m2]
 
 
+def _liu_papanikolaou_head(ship, speed_kn: np.ndarray, tp_s: float) -> np.ndarray:
+    """Liu & Papanikolaou (2020) irregular head-sea added resistance per Hs^2. [N/m^2]"""
+    from wavefoil_routes.config import TablesConfig
+    from wavefoil_routes.constants import KNOT
+    from wavefoil_routes.seakeeping.added_resistance import liu_papanikolaou
+    from wavefoil_routes.tables.build import hydro_omega_grid, irregular_added_resistance
+
+    h = ship.hull
+    om = hydro_omega_grid(TablesConfig())
+    cb = h.displacement_m3 / (h.lpp_m * h.beam_m * h.draught_m)
+    q = liu_papanikolaou(
+        h.lpp_m, h.beam_m, h.draught_m, cb, (speed_kn * KNOT)[:, None, None],
+        np.array([[[np.pi]]]), om[None, None, :], kyy=h.pitch_gyradius_frac_lpp,
+    )  # fmt: skip
+    q = np.broadcast_to(q, (speed_kn.size, 1, om.size))
+    return irregular_added_resistance(q, om, np.array([np.pi]), [tp_s], [np.pi])[0, 0, :]
+
+
 def section_added_resistance(rep: Report, ship, paper: dict, tables) -> dict:
     plt = _plt()
     hs_list = [2.5, 3.5, 4.5]
     tp_grid = np.arange(4.0, 18.01, 0.25)
     speeds = np.arange(0.0, 18.01, 1.0)
     spd, tp, r0, r1 = _fig8_data(ship, hs_list, tp_grid, speeds)
+    lp = _liu_papanikolaou_head(ship, spd, 9.1)
     i12 = int(np.argmin(np.abs(spd - 12.0)))
     j91 = int(np.argmin(np.abs(tp - 9.1)))
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.9))
@@ -471,11 +490,21 @@ def section_added_resistance(rep: Report, ship, paper: dict, tables) -> dict:
         for hs in hs_list:
             a, b = r0[j91, i] * hs**2 / 1e3, r1[j91, i] * hs**2 / 1e3
             row += [fmt(a, 0), fmt(b, 0), fmt(percent_diff(b, a), 0)]
+        row.append(fmt(lp[i] * 4.5**2 / 1e3, 0))
         rows.append(row)
     header = ["speed [kn]"]
     for hs in hs_list:
         header += [f"Hs {hs}: no foils", "foils", "change [%]"]
+    header.append("Hs 4.5: Liu & Papanikolaou, no foils")
     rep.add(markdown_table(header, rows))
+    rep.add(
+        "\nOur strip theory differs from VERES in its sections (Lewis forms with Ursell-Tasai "
+        "multipoles, not close-fit sections of the real lines) and in its added-resistance "
+        "motion part (Gerritsma-Beukelman radiated energy, not Faltinsen's pressure "
+        "integration); the short-wave reflection part is Faltinsen's asymptote in both. The "
+        "last column is the independent semi-empirical estimate of Liu & Papanikolaou (2020) "
+        "for the bare hull (CB on Lpp), integrated over the same spectrum.\n"
+    )
     # consistency with the performance tables (multilinear in Tp between 9 and 10 s)
     if tables is not None:
         from wavefoil_routes.constants import KNOT
@@ -523,16 +552,19 @@ def section_time_series(ship, hs_m: float, tp_s: float, speed_kn: float, heading
     inner_port = int(np.flatnonzero((fs.side == 1) & (fs.section == 0))[0])
     grid = hydro_grid(ship, np.array([u]), np.array([heading_rad]), hydro_omega_grid(settings))
     rao = grid.rao_function(u)
-    seed = sea_state_seed(settings.seed, tp_s, heading_rad, u)
+    # the first of the table build's realisations (tables/thrust.py case_thrust), same seeds
+    n_real = int(getattr(settings, "n_realisations", 1))
+    seeds = sea_state_seed(settings.seed, tp_s, heading_rad, u).spawn(n_real)
     comps = pm_components(
-        1.0, tp_s, [seed], settings.n_components, settings.omega_lo_frac,
+        1.0, tp_s, seeds[:1], settings.n_components, settings.omega_lo_frac,
         settings.omega_hi_frac, settings.spreading_s,
     )  # fmt: skip
     omega, amp, phase = comps.omega[0], comps.amplitude[0], comps.phase[0]
     beta = heading_rad + comps.dtheta[0]
     h3, h5 = rao(omega, beta)
     omega_e, coef = unit_coefficients(omega, amp, phase, beta, u, h3, h5, geom)
-    dt, n_steps = time_base(tp_s, heading_rad, u, float(geom.chord_m.min()), settings)
+    dt, n_total = time_base(tp_s, heading_rad, u, float(geom.chord_m.min()), settings)
+    n_steps = int(math.ceil(n_total / n_real))
     gen = UnitSeriesGenerator(omega_e, coef, dt, n_steps)
     series = gen.chunk_at(0, n_steps)
     alpha, uin, qrate, wet = inflow(series, np.array([hs_m]), u, geom, settings.emergence_depth_m)
@@ -685,7 +717,8 @@ def section_foil_forces(rep: Report, ship, paper: dict, tables) -> dict:
     rep.add(f"Paper: {paper['figures']['fig10_13']}\n")
     rec = results[speeds[0]]["t_s"][-1]
     rep.add(
-        f"Ours: the table build's realisation of the sea state (same seed, {rec:.0f} s record), "
+        f"Ours: the first realisation of the table build for this sea state (same seed, "
+        f"{rec:.0f} s record), "
         "the RAOs with foils, and both force models on the same angle-of-attack history. "
         "Statistics over the wetted time of the whole record; F_C of the section and the mean "
         "thrust of all eight sections (both foils), and the table's value at this sea state "
@@ -729,7 +762,7 @@ def section_foil_forces(rep: Report, ship, paper: dict, tables) -> dict:
     )
     rep.figure(fig, "fig10_13_section_forces",
                "Angle of attack and chordwise force of the innermost port section")  # fmt: skip
-    return {"rows": rows, "stats": stats}
+    return {"rows": rows, "stats": stats, "linear": lin}
 
 
 def section_thrust_power(rep: Report, ship, paper: dict, tables) -> dict:
@@ -813,8 +846,10 @@ def section_thrust_heading(rep: Report, ship, tables) -> dict:
     rep.add("### Foil thrust against wave heading (not in the paper)\n")
     rep.add(
         "The paper shows thrust in head seas only. Its near-equal savings in opposite directions "
-        "of both routes (Table 4: 38 vs 41 %, 34 vs 31 % at 686 kW) imply thrust of comparable "
-        "size from ahead and from astern; ours, from the tables at their nodes [kN]:\n"
+        "of both routes (Table 4: 38 vs 41 %, 34 vs 31 % at 686 kW) need either thrust of "
+        "comparable size from ahead and from astern, or a heading mix that is nearly the same "
+        "both ways (5.2 suggests the latter for route B). Ours, from the tables at their nodes "
+        "[kN]:\n"
     )
     rep.add(
         markdown_table(
@@ -1455,6 +1490,64 @@ def section_decomposition(
     )
 
 
+def section_thrust_part(rep: Report, ship, paper: dict, study_out: dict | None) -> dict:
+    """Thrust part of the saving (Table 4 minus Table 5) and its sensitivity to the foil depth."""
+    rep.add("\n### 5.4 The thrust part of the saving, and the foil depth\n")
+    out: dict = {}
+    if study_out is not None:
+        t4, t5 = paper["tables"]["table4"]["values"], paper["tables"]["table5"]["values"]
+        rows = []
+        for key in ROUTE_KEYS:
+            if key not in study_out["mean2"]:
+                continue
+            m2, m1, z = study_out["mean2"][key], study_out["mean1"][key], study_out["zero"][key]
+            row = [key]
+            for j in range(4):
+                row.append(f"{t4[key][j] - t5[key][j]:g} / {fmt(m2[j] - z[j])} / "
+                           f"{fmt(m1[j] - z[j])}")  # fmt: skip
+            rows.append(row)
+        rep.add(
+            "Mean saving minus the zero-thrust saving (Table 4 - Table 5): the part due to the "
+            "foil thrust. Paper / ours model 2 / ours model 1 [%]:\n"
+        )
+        rep.add(
+            markdown_table(["route direction"] + [f"{p} kW" for p in paper["brake_power_kw"]], rows)
+        )
+    depths = [float(ship.foils.root_depth_m or 4.5), 3.0, 1.5]
+    rows = []
+    for d in depths:
+        sh = ship.model_copy(update={"foils": ship.foils.model_copy(update={"root_depth_m": d})})
+        row = [f"{d:g}" + (" (config)" if d == depths[0] else "")]
+        for hs, vk in ((3.0, 12.0), (4.5, 15.0)):
+            r = section_time_series(sh, hs, 9.0, vk)
+            out[(d, hs)] = {"lb_kn": r["thrust_n"][MODEL_2] / 1e3,
+                            "dry_pct": 100 * (1 - _mean(r["wet"]))}  # fmt: skip
+            row += [fmt(r["thrust_n"][MODEL_2] / 1e3, 1), fmt(r["thrust_n"][MODEL_1] / 1e3, 1),
+                    fmt(100 * (1 - _mean(r["wet"])), 2)]  # fmt: skip
+        rows.append(row)
+    rep.add(
+        "\nThe paper does not give the depth of the foils; ours is an assumption (root 1.5 m "
+        "above the keel, 4.5 m below the waterline). Thrust of both foils and the share of time "
+        "the innermost port section is out of water, head seas, Tp 9 s, first realisation of "
+        "the table build, for shallower roots (what-if, not used elsewhere):\n"
+    )
+    rep.add(
+        markdown_table(
+            [
+                "root depth [m]",
+                "Hs 3, 12 kn: L-B [kN]",
+                "QS [kN]",
+                "out of water [%]",
+                "Hs 4.5, 15 kn: L-B [kN]",
+                "QS [kN]",
+                "out of water [%]",
+            ],
+            rows,
+        )  # fmt: skip
+    )
+    return out
+
+
 # ============================================================================================
 # Section 6: findings (checks of invariants; bugs go to the issue tracker)
 # ============================================================================================
@@ -1728,36 +1821,54 @@ def section_summary(rep: Report, f: dict, paper: dict) -> None:
     if so:
         m2 = so["mean2"]
         head = m2.get("A forward", [np.nan] * 4)[2]
+        z = so["zero"].get("A forward", [np.nan] * 4)[2]
+        lin = f["foil"].get("linear", {})
+        ratio = lin.get("lb_kn", np.nan) / lin.get("qs_kn", np.nan) if lin else np.nan
         rows.append([
             "headline: Orkney - Iceland, 2150 kW [%]", "22", fmt(head),
-            "thrust against heading and at low speed (5.3), hindcast (5.1-5.2)",
+            f"damping part agrees ({fmt(z)} vs 5 %, Table 5); the thrust part is "
+            f"{fmt(head - z)} vs 17 % (5.4): in attached flow L-B gives {fmt(ratio, 2)} of the "
+            f"quasi-static thrust (Garrick's abs(C(k))^2 = {fmt(lin.get('c2'), 2)}, section 3)",
         ])  # fmt: skip
         rows.append([
             "Table 4: mean saving, 16 cells [%]", _range(_cells(pt["table4"]["values"])),
-            _range(_cells(m2)), "as above",
+            _range(_cells(m2)),
+            "smaller thrust part everywhere (5.4); one direction of each route meets mostly "
+            "stern seas in our sample (5.2), where our thrust is small (section 3)",
         ])  # fmt: skip
         rows.append([
             "Table 5: zero-thrust saving [%]", _range(_cells(pt["table5"]["values"])),
             _range(_cells(so["zero"])),
-            "damping acts in head and bow seas only; direction mix (5.2)",
+            "our added-resistance motion part is zero abaft the beam, so the foils' damping "
+            "acts in head and bow seas only (section 6); direction mix (5.2)",
         ])  # fmt: skip
         n = f["n_voyages"]
         ab = [100 * a / (n + a) for a in _cells(so["aborted"])]
         abp = [100 * a / (1000 + a) for a in _cells(pt["table6"]["values"])]
         rows.append([
             "Table 6: draws aborted [% of draws]", _range(abp), _range(ab),
-            "storm frequency of the synthetic sample (5.1)",
+            "storms of the synthetic sample: Hs > 8 m "
+            + " and ".join(f"{v['p_hs8']:.2f} % of the time on {k}"
+                           for k, v in (f.get("climate") or {}).items())  # fmt: skip
+            + " (5.1)",
         ])  # fmt: skip
         rows.append([
             "Table 7: time retracted [%]", _range(_cells(pt["table7"]["values"])),
             _range(_cells(so["retracted"])),
-            "our foils cost power in beam, stern-quartering and small seas (5.3)",
+            "our foils cost power (thrust < foil drag) in beam, stern-quartering and small "
+            "seas, so they are retracted there (5.3)",
         ])  # fmt: skip
         rows.append([
             "Table 8: time a section is out of water [%]",
             f"{min(_cells(pt['table8']['values'])):.2f}-{max(_cells(pt['table8']['values'])):.2f}",
             f"{min(_cells(so['emerged'])):.2f}-{max(_cells(so['emerged'])):.2f}",
-            "foil depth is not in the paper; ours assumes the root 4.5 m down (docs/seakeeping.md)",
+            "the foil depth is not in the paper; ours is assumed. At Hs 3 m, 12 kn the innermost "
+            "section is out of water "
+            + " / ".join(f"{v['dry_pct']:.2f} %" for (d, h), v in (f.get("depth") or {}).items()
+                         if h == 3.0)  # fmt: skip
+            + " of the time for roots "
+            + " / ".join(f"{d:g}" for (d, h) in (f.get("depth") or {}) if h == 3.0)
+            + " m down (5.4)",
         ])  # fmt: skip
         dec = [k for k, ok in so["decreasing"].items() if ok]
         rows.append([
@@ -1879,6 +1990,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     section_decomposition(body, dec, bands, study_out)
     facts["bands"] = bands
+    facts["depth"] = timed(
+        body, "thrust part", lambda: section_thrust_part(body, ship, paper, study_out)
+    )
     fs = timed(body, "following seas", lambda: following_sea_check(ship, tables))
     section_findings(body, fs, study_out, failures, facts, damping_abaft_check(tables))
     section_additions(body, res)

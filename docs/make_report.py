@@ -1612,7 +1612,9 @@ def section_findings(
     rep.add(
         f"**Added resistance in following seas** (Hs {fs['hs']} m, Tp {fs['tp']} s), computed "
         "now by strip theory and read from the performance tables [kN]. Following seas should "
-        "give a small value next to head seas, never a forward push comparable with R_T:\n"
+        "give a small value next to head seas, never a forward push comparable with R_T. (The "
+        "first version of the reflection term, before commit 0ad4f01, gave -88 kN at 12 kn in "
+        "following seas; this check guards against its return.)\n"
     )
     rep.add(
         markdown_table(
@@ -1715,6 +1717,12 @@ def section_findings(
         )
     st = (facts.get("foil") or {}).get("stats", {})
     s0 = st.get(0.0)
+    bands = facts.get("bands")
+    slow3 = (
+        float(bands[[b[1] <= 3.0 for b in bands.band]].time_share_pct.max())
+        if bands is not None and len(bands)
+        else float("nan")
+    )
     if s0 and s0["fc_min_lb_kn"] < 5 * min(s0["fc_min_qs_kn"], -1.0):
         n += 1
         rep.add(
@@ -1728,8 +1736,9 @@ def section_findings(
             f"{s0['thrust_lb_kn']:.1f} kN (paper: 'questionably high', i.e. positive). "
             "Reproduction: `section_time_series(ship, 4.5, 9.1, 0.0)` in docs/make_report.py, "
             "then the argmin of `fc_n['leishman-beddoes']`. It matters little for the route "
-            "results (the ship rarely sails below 3 kn) but the impulsive/pitch-rate terms at "
-            "vanishing U and the time step there deserve a look by the foil module.\n"
+            f"results (at most {slow3:.1f} % of the time below 3 kn in any cell of the budget of "
+            "5.3) but the impulsive/pitch-rate terms at vanishing U and the time step there "
+            "deserve a look by the foil module.\n"
         )
     if n == 0:
         rep.add("\nNo check failed.\n")

@@ -427,7 +427,7 @@ class TablesConfig(StrictModel):
     omega_lo_frac: float = Field(0.5, gt=0, lt=1, description="Lowest component / peak freq.")
     omega_hi_frac: float = Field(5.0, gt=1, le=20, description="Highest component / peak freq.")
     record_peak_periods: float = Field(
-        150.0, ge=10, le=5000, description="Record length per sea state in peak periods [-]"
+        250.0, ge=10, le=5000, description="Record length per sea state in peak periods [-]"
     )
     record_min_s: float = Field(600.0, ge=0, le=36000, description="Shortest record [s]")
     record_encounter_cap: float = Field(

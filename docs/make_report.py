@@ -218,6 +218,7 @@ class Report:
 
         path = self.fig_dir / f"{FIG_PREFIX}{name}.png"
         save_png(fig, path, dpi=DPI)
+        os.chmod(path, 0o644)
         self.figures.append(path)
         self.add(f"![{caption}](figures/{path.name})\n\n*{caption}*\n")
 
@@ -227,6 +228,7 @@ class Report:
         fd, tmp = tempfile.mkstemp(prefix=".validation.", suffix=".md.tmp", dir=self.out_dir)
         with os.fdopen(fd, "w") as f:
             f.write(text)
+        os.chmod(tmp, 0o644)
         os.replace(tmp, path)
         return path
 
@@ -367,15 +369,17 @@ def section_raos(rep: Report, ship, paper: dict) -> dict:
             foil = ds[f"{var}_foils"].sel(speed=v, heading=180.0).values
             ax.plot(omega, bare, "--", color=c, label=f"{v:g} kn without foils")
             ax.plot(omega, foil, "-", color=c, label=f"{v:g} kn with foils")
-            band = omega >= 0.4  # above the long-wave limit (heave -> 1 as omega -> 0)
+            # the band where wavefoils work (wavelength 0.6-2.5 Lpp): mean RAO, and the peak
+            band = (omega >= 0.5) & (omega <= 1.0)
+            mb, mf = float(bare[band].mean()), float(foil[band].mean())
             ib = int(np.flatnonzero(band)[np.argmax(bare[band])])
             jf = int(np.flatnonzero(band)[np.argmax(foil[band])])
             row += [
-                f"{bare[ib]:.3f} @ {omega[ib]:.2f}",
-                f"{foil[jf]:.3f} @ {omega[jf]:.2f}",
-                fmt(percent_diff(foil[jf], bare[ib]), 0),
+                f"{mb:.3f} / {mf:.3f}",
+                fmt(percent_diff(mf, mb), 0),
+                f"{bare[ib]:.3f} @ {omega[ib]:.2f} / {foil[jf]:.3f} @ {omega[jf]:.2f}",
             ]
-            change[(float(v), var)] = percent_diff(foil[jf], bare[ib])
+            change[(float(v), var)] = percent_diff(mf, mb)
         rows.append(row)
     axes[0].set_ylabel("heave RAO [m/m]")
     axes[1].set_ylabel("pitch RAO [deg/m]")
@@ -392,19 +396,20 @@ def section_raos(rep: Report, ship, paper: dict) -> dict:
     rep.add(f"Paper: {paper['figures']['fig7']}\n")
     rep.add(
         "Ours (strip theory of seakeeping/strip_theory.py with the foils' linear lift, Theodorsen "
-        "C(k), Prandtl lift slope, as the paper's VERES set-up). Largest amplitude over "
-        "0.4-1.6 rad/s and the frequency [rad/s] where it occurs:\n"
+        "C(k), Prandtl lift slope, as the paper's VERES set-up). Mean amplitude over "
+        "0.5-1.0 rad/s (wavelengths 0.6-2.5 Lpp, where wavefoils work) without / with foils, "
+        "its change, and the largest amplitude in that band with its frequency [rad/s]:\n"
     )
     rep.add(
         markdown_table(
             [
                 "speed [kn]",
-                "heave peak, no foils",
-                "heave peak, foils",
+                "heave mean [m/m]",
                 "heave change [%]",
-                "pitch peak [deg/m], no foils",
-                "pitch peak, foils",
+                "heave max",
+                "pitch mean [deg/m]",
                 "pitch change [%]",
+                "pitch max",
             ],
             rows,
         )  # fmt: skip
@@ -909,6 +914,34 @@ def run_paper_study(n_voyages: int, jobs: int, tables, keep: Path | None):
     return res, failures
 
 
+def paired_power_differences(
+    voyages: pd.DataFrame, powers: Sequence[float], model: str = MODEL_2
+) -> dict[str, list[tuple[float, float, int]]]:
+    """Paired saving differences between consecutive powers, per route key.
+
+    Slots are matched on ``voyage`` and kept only where the start time is the same at both
+    powers (an aborted draw at one power only shifts the start). Returns, per key, one
+    ``(mean, half-width of the normal 95 % interval, n)`` per consecutive pair. [pp]
+    """
+    v = voyages[(voyages.thrust_model == model) & (~voyages.zero_thrust.astype(bool))]
+    out: dict[str, list[tuple[float, float, int]]] = {}
+    for (route, direction), g in v.groupby(["route", "direction"], sort=True):
+        diffs = []
+        for a, b in zip(powers[:-1], powers[1:], strict=True):
+            ga = g[g.brake_power_kw == float(a)].set_index("voyage")
+            gb = g[g.brake_power_kw == float(b)].set_index("voyage")
+            j = ga.join(gb, how="inner", lsuffix="_a", rsuffix="_b")
+            j = j[j.start_time_utc_a == j.start_time_utc_b]
+            d = (j.saving_pct_a - j.saving_pct_b).to_numpy(dtype=float)
+            if d.size < 2:
+                diffs.append((float("nan"), float("nan"), int(d.size)))
+                continue
+            diffs.append((float(d.mean()), float(1.96 * d.std(ddof=1) / np.sqrt(d.size)),
+                          int(d.size)))  # fmt: skip
+        out[route_key(route, direction)] = diffs
+    return out
+
+
 def section_study_tables(rep: Report, res, paper: dict, failures, n_voyages: int) -> dict:
     s = res.summary
     powers = [float(p) for p in paper["brake_power_kw"]]
@@ -1016,6 +1049,26 @@ def section_study_tables(rep: Report, res, paper: dict, failures, n_voyages: int
                      " > ".join(fmt(x) for x in mean2[key])])  # fmt: skip
     rep.add(markdown_table(["route direction", "model 2", "model 1", "model 2 savings [%]"], rows,
                            "llll"))  # fmt: skip
+    pd_rows = paired_power_differences(res.voyages, powers)
+    if pd_rows:
+        rep.add(
+            "\nThe voyage slots of all powers start from the same random draws (common random "
+            "numbers), so consecutive powers can be compared voyage by voyage. Mean of the "
+            "paired difference saving(lower power) - saving(higher power) over the slots whose "
+            "start time is the same at both powers, with a normal 95 % interval [percentage "
+            "points]; the paper's Table 4 differences beside it:\n"
+        )
+        t4 = pt["table4"]["values"]
+        rows = []
+        for key, diffs in pd_rows.items():
+            row = [names.get(key, key)]
+            for j, (m, h, n) in enumerate(diffs):
+                row.append(f"{fmt(m, 2)} +- {fmt(h, 2)} (n {n}) / {t4[key][j] - t4[key][j + 1]:g}")
+            rows.append(row)
+        header = ["route direction"] + [
+            f"{a:g} - {b:g} kW ours / paper" for a, b in zip(powers[:-1], powers[1:], strict=True)
+        ]
+        rep.add(markdown_table(header, rows))
     return {"mean2": mean2, "mean1": mean1, "zero": zero, "aborted": ab, "retracted": ret,
             "emerged": em, "decreasing": verdict}  # fmt: skip
 
@@ -1716,7 +1769,9 @@ def section_findings(
             "integration of Faltinsen et al. 1980, or Salvesen's formula) needs its own issue.\n"
         )
     st = (facts.get("foil") or {}).get("stats", {})
-    s0 = st.get(0.0)
+    low = [v for v in (0.0, 3.0) if v in st]
+    s0 = min((st[v] for v in low), key=lambda x: x["fc_min_lb_kn"]) if low else None
+    v0 = next((v for v in low if st[v] is s0), 0.0)
     bands = facts.get("bands")
     slow3 = (
         float(bands[[b[1] <= 3.0 for b in bands.band]].time_share_pct.max())
@@ -1726,15 +1781,16 @@ def section_findings(
     if s0 and s0["fc_min_lb_kn"] < 5 * min(s0["fc_min_qs_kn"], -1.0):
         n += 1
         rep.add(
-            f"\n**{n}. L-B chordwise force spikes at near-zero inflow (foil).** At 0 kn (Hs 4.5 "
-            f"m, Tp 9.1 s, head seas) the innermost port section's L-B chordwise force reaches "
+            f"\n**{n}. L-B chordwise force spikes at near-zero inflow (foil).** At {v0:g} kn (Hs "
+            f"4.5 m, Tp 9.1 s, head seas) the innermost port section's L-B chordwise force reaches "
             f"{s0['fc_min_lb_kn']:.0f} kN in a single step at an inflow speed of "
             f"{s0['uin_at_lb_min']:.2f} m/s, where the quasi-static model gives "
             f"{s0['fc_min_qs_kn']:.1f} kN at its most negative; the angle of attack swings by "
             f"tens of degrees in one step (dt = {s0['dt_s']:.2f} s) as the relative flow passes "
-            "near zero. These spikes make our L-B mean thrust at 0 kn "
-            f"{s0['thrust_lb_kn']:.1f} kN (paper: 'questionably high', i.e. positive). "
-            "Reproduction: `section_time_series(ship, 4.5, 9.1, 0.0)` in docs/make_report.py, "
+            "near zero (the table of section 3 shows the minima at 0 and 3 kn). At 0 kn our L-B "
+            f"mean thrust is {st.get(0.0, s0)['thrust_lb_kn']:.1f} kN (paper: 'questionably "
+            "high', i.e. positive). "
+            f"Reproduction: `section_time_series(ship, 4.5, 9.1, {v0:g})` in docs/make_report.py, "
             "then the argmin of `fc_n['leishman-beddoes']`. It matters little for the route "
             f"results (at most {slow3:.1f} % of the time below 3 kn in any cell of the budget of "
             "5.3) but the impulsive/pitch-rate terms at vanishing U and the time step there "
@@ -1806,7 +1862,7 @@ def section_summary(rep: Report, f: dict, paper: dict) -> None:
     ])  # fmt: skip
     pc = f["raos"]["peak_change_pct"]
     rows.append([
-        "Fig. 7: foil effect on RAO peaks at 0 / 18 kn", "none / significant",
+        "Fig. 7: foil effect on RAOs (0.5-1.0 rad/s) at 0 / 18 kn", "none / significant",
         f"heave {pc[(0.0, 'heave_amp')]:.0f} / {pc[(18.0, 'heave_amp')]:.0f} %, pitch "
         f"{pc[(0.0, 'pitch_amp')]:.0f} / {pc[(18.0, 'pitch_amp')]:.0f} %",
         "same linear foil model as VERES; agrees in kind",

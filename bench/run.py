@@ -1,7 +1,9 @@
 """Run every benchmark module in bench/ and write one flat JSON of figures.
 
-Each ``bench/bench_*.py`` defines ``run() -> dict[str, float | int | str]``; the figures of all
-modules are merged into one flat dict with the machine noted, and written to ``--out``.
+Each ``bench/bench_*.py`` defines ``run() -> dict[str, float | int | str]``. Every module is run
+``--repeat`` times (default 3) and each numeric figure is the median of those runs, so one slow
+run on a shared machine does not set the figure. The figures of all modules are merged into one
+flat dict with the machine noted, and written atomically to ``--out``.
 Benchmarks measure speed; tests never do.
 """
 
@@ -12,6 +14,7 @@ import importlib.util
 import json
 import os
 import platform
+import statistics
 import sys
 import time
 from datetime import datetime, timezone
@@ -29,10 +32,22 @@ def _machine() -> dict[str, str | int]:
     }
 
 
+def _median(runs: list[dict[str, object]]) -> dict[str, object]:
+    """Median of each numeric figure over the runs; other values from the last run."""
+    out: dict[str, object] = dict(runs[-1])
+    for key, value in runs[-1].items():
+        values = [r[key] for r in runs if isinstance(r.get(key), int | float)]
+        if isinstance(value, int | float) and not isinstance(value, bool) and values:
+            med = statistics.median(values)
+            out[key] = int(med) if isinstance(value, int) and float(med).is_integer() else med
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--out", type=Path, default=HERE / "latest.json")
     parser.add_argument("--only", nargs="*", help="names of bench modules to run (e.g. foil)")
+    parser.add_argument("--repeat", type=int, default=3, help="runs per module; figures = median")
     args = parser.parse_args(argv)
 
     figures: dict[str, object] = {}
@@ -45,12 +60,15 @@ def main(argv: list[str] | None = None) -> int:
         spec = importlib.util.spec_from_file_location(path.stem, path)
         module = importlib.util.module_from_spec(spec)
         spec.loader.exec_module(module)
-        t0 = time.perf_counter()
-        print(f"bench {name} ...", file=sys.stderr, flush=True)
-        result = module.run()
-        print(f"bench {name}: {time.perf_counter() - t0:.1f} s {result}", file=sys.stderr)
-        figures.update(result)
+        runs = []
+        for i in range(max(1, args.repeat)):
+            t0 = time.perf_counter()
+            print(f"bench {name} run {i + 1}/{args.repeat} ...", file=sys.stderr, flush=True)
+            runs.append(module.run())
+            print(f"bench {name}: {time.perf_counter() - t0:.1f} s {runs[-1]}", file=sys.stderr)
+        figures.update(_median(runs))
     figures.update(_machine())
+    figures["bench_repeat"] = max(1, args.repeat)
     tmp = args.out.with_suffix(".json.tmp")
     tmp.write_text(json.dumps(figures, indent=2, sort_keys=True) + "\n")
     tmp.replace(args.out)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from enum import Enum
 
 import pandas as pd
@@ -38,12 +39,15 @@ def _is_number(token: str) -> bool:
     return True
 
 
-def expand_multi_values(args: list[str], options: set[str]) -> list[str]:
+def expand_multi_values(
+    args: list[str], options: set[str], is_value: Callable[[str], bool] = _is_number
+) -> list[str]:
     """Rewrite ``--opt 1 2 3`` as ``--opt 1 --opt 2 --opt 3`` for the given option names.
 
-    Only tokens that parse as numbers are taken as further values (negative numbers included),
-    so a positional argument or another option after the values ends the list. ``--opt=1 2``
-    works too. Tokens after ``--`` are left alone.
+    The token after the flag is always its value; further tokens are taken as values while
+    ``is_value`` accepts them. By default only tokens that parse as numbers are (negative
+    numbers included), so a positional argument or another option after the values ends the
+    list. ``--opt=1 2`` works too. Tokens after ``--`` are left alone.
     """
     out: list[str] = []
     i = 0
@@ -64,7 +68,7 @@ def expand_multi_values(args: list[str], options: set[str]) -> list[str]:
             else:  # let the parser report the missing value
                 out.append(tok)
                 i += 1
-            while i < n and _is_number(args[i]):
+            while i < n and is_value(args[i]):
                 out += [name, args[i]]
                 i += 1
             continue

@@ -15,7 +15,7 @@ import typer
 import yaml
 
 from ..errors import UserInputError
-from ._common import MultiValueCommand, TableFormat, emit
+from ._common import MultiValueCommand, TableFormat, emit, expand_multi_values
 
 #: Summary columns printed at the end of a run (all columns are in summary.parquet).
 SHOWN = [
@@ -40,41 +40,18 @@ SHOWN = [
 _PATH_LIST_OPTIONS = {"--hindcast"}
 
 
+def _is_path_value(token: str) -> bool:
+    """A further ``--hindcast`` value: not an option and not the ``.yaml``/``.yml`` study file."""
+    return not token.startswith("-") and not token.lower().endswith((".yaml", ".yml"))
+
+
 def _expand_path_lists(args: list[str]) -> list[str]:
     """Rewrite ``--hindcast a b`` as ``--hindcast a --hindcast b``.
 
     Tokens up to the next option are values, except a ``.yaml``/``.yml`` file, which is left
     as the positional study file.
     """
-    out: list[str] = []
-    i, n = 0, len(args)
-    while i < n:
-        tok = args[i]
-        if tok == "--":
-            out.extend(args[i:])
-            break
-        name, eq, value = tok.partition("=")
-        if name in _PATH_LIST_OPTIONS:
-            vals = [value] if eq else []
-            i += 1
-            if not eq and i < n:
-                vals.append(args[i])
-                i += 1
-            while (
-                i < n
-                and not args[i].startswith("-")
-                and not args[i].lower().endswith((".yaml", ".yml"))
-            ):
-                vals.append(args[i])
-                i += 1
-            for v in vals:
-                out += [name, v]
-            if not vals:
-                out.append(name)
-            continue
-        out.append(tok)
-        i += 1
-    return out
+    return expand_multi_values(args, _PATH_LIST_OPTIONS, is_value=_is_path_value)
 
 
 class StudyCommand(MultiValueCommand):

@@ -5,9 +5,12 @@ from __future__ import annotations
 from collections.abc import Callable
 from enum import Enum
 
+import numpy as np
 import pandas as pd
 import typer
 from typer.core import TyperCommand
+
+from ..errors import UserInputError
 
 
 class TableFormat(str, Enum):
@@ -24,6 +27,31 @@ def emit(df: pd.DataFrame, fmt: TableFormat | str = TableFormat.table, float_for
         typer.echo(df.to_csv(index=False, float_format=float_format), nl=False)
     else:
         typer.echo(df.to_string(index=False))
+
+
+def float_values(
+    values: list[float] | None,
+    option: str,
+    default: list[float] | None = None,
+    *,
+    nonnegative: bool = False,
+) -> np.ndarray:
+    """The values of a repeatable numeric option as a float array, checked.
+
+    ``default`` stands in when no value is given; without a default the option is required.
+    Values must be finite, and ``>= 0`` with ``nonnegative``; anything else is a
+    :class:`~wavefoil_routes.errors.UserInputError` naming ``option``.
+    """
+    if not values and default is None:
+        raise UserInputError(f"give one or more values after {option}, e.g. {option} 10 12 14")
+    arr = np.asarray(values if values else default, dtype=float)
+    bad = ~np.isfinite(arr)
+    if nonnegative:
+        bad |= arr < 0
+    if np.any(bad):
+        rule = "finite and >= 0" if nonnegative else "finite"
+        raise UserInputError(f"{option}: values must be {rule} (got {values})")
+    return arr
 
 
 # --------------------------------------------------------------------------------------------

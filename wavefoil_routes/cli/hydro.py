@@ -9,19 +9,12 @@ import typer
 
 from ..config import load_ship
 from ..errors import UserInputError
-from ._common import MultiValueCommand, TableFormat, emit
+from ._common import MultiValueCommand, TableFormat, emit, float_values
 
 app = typer.Typer(
     no_args_is_help=True,
     help="Seakeeping: heave/pitch RAOs and added-resistance QTFs, with and without foils.",
 )
-
-
-def _values(values: list[float] | None, option: str, default: list[float]) -> np.ndarray:
-    arr = np.asarray(values if values else default, dtype=float)
-    if not np.all(np.isfinite(arr)):
-        raise UserInputError(f"{option}: values must be finite (got {values})")
-    return arr
 
 
 @app.command("rao", cls=MultiValueCommand)
@@ -52,8 +45,8 @@ def rao(
     from ..seakeeping.results import plot_fig7, rao_frame, rao_table, write_netcdf
 
     ship = load_ship(ship_file)
-    speeds = _values(speed_kn, "--speed-kn", [0.0, 9.0, 18.0])
-    heads = _values(heading_deg, "--heading-deg", [180.0])
+    speeds = float_values(speed_kn, "--speed-kn", [0.0, 9.0, 18.0])
+    heads = float_values(heading_deg, "--heading-deg", [180.0])
     if np.any(speeds < 0):
         raise UserInputError(f"--speed-kn: speeds must be >= 0 (got {speeds.tolist()})")
     if np.any((heads < 0) | (heads > 180)):

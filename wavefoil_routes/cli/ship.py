@@ -18,7 +18,7 @@ from ..ship.resistance import (
     speed_for_power,
 )
 from ..ship.wind import cx_curve, cx_curve_names
-from ._common import MultiValueCommand, TableFormat, emit
+from ._common import MultiValueCommand, TableFormat, emit, float_values
 
 app = typer.Typer(
     no_args_is_help=True,
@@ -28,15 +28,6 @@ app = typer.Typer(
 #: Projected areas used to show the Blendermann curves when no ship is given (case vessel). [m^2]
 _CASE_FRONT_AREA_M2 = 400.0
 _CASE_SIDE_AREA_M2 = 1161.0
-
-
-def _values(values: list[float] | None, option: str) -> np.ndarray:
-    if not values:
-        raise UserInputError(f"give one or more values after {option}, e.g. {option} 10 12 14")
-    arr = np.asarray(values, dtype=float)
-    if not np.all(np.isfinite(arr)) or np.any(arr < 0):
-        raise UserInputError(f"{option}: values must be finite and >= 0 (got {values})")
-    return arr
 
 
 @app.command("power", cls=MultiValueCommand)
@@ -49,7 +40,7 @@ def power(
 ) -> None:
     """Calm-water resistance and brake power: columns speed_kn, resistance_kn, brake_power_kw."""
     ship = load_ship(ship_file)
-    v_kn = _values(speed_kn, "--speed-kn")
+    v_kn = float_values(speed_kn, "--speed-kn", nonnegative=True)
     v = kn_to_m_s(v_kn)
     r = calm_water_resistance(ship, v)
     p = brake_power(r, v, ship.propulsion.eta_d, ship.propulsion.eta_s)
@@ -70,7 +61,7 @@ def speed(
 ) -> None:
     """Calm-water speed a brake power buys: columns brake_power_kw, speed_kn, resistance_kn."""
     ship = load_ship(ship_file)
-    p_kw = _values(brake_power_kw, "--brake-power-kw")
+    p_kw = float_values(brake_power_kw, "--brake-power-kw", nonnegative=True)
     eta_d, eta_s = ship.propulsion.eta_d, ship.propulsion.eta_s
     v_max = min(v_max_kn * KNOT, calm_water_speed_limit(ship))
     v = speed_for_power(

@@ -15,26 +15,11 @@ import typer
 import yaml
 
 from ..errors import UserInputError
+from ..voyage.statistics import KEY_COLUMNS, SAVING_SUMMARY_COLUMNS
 from ._common import MultiValueCommand, TableFormat, emit, expand_multi_values
 
 #: Summary columns printed at the end of a run (all columns are in summary.parquet).
-SHOWN = [
-    "route",
-    "direction",
-    "brake_power_kw",
-    "thrust_model",
-    "zero_thrust",
-    "n_voyages",
-    "n_aborted",
-    "mean_saving_pct",
-    "median_saving_pct",
-    "p10_saving_pct",
-    "p90_saving_pct",
-    "ci95_low_pct",
-    "ci95_high_pct",
-    "retracted_time_pct",
-    "emerged_time_pct",
-]
+SHOWN = [*KEY_COLUMNS, *SAVING_SUMMARY_COLUMNS]
 
 #: Options that take several path tokens after one flag (``--hindcast a.nc b.nc``).
 _PATH_LIST_OPTIONS = {"--hindcast"}

@@ -27,6 +27,7 @@ __all__ = [
     "KEY_COLUMNS",
     "VOYAGE_COLUMNS",
     "SUMMARY_COLUMNS",
+    "SAVING_SUMMARY_COLUMNS",
     "HISTOGRAM_COLUMNS",
     "CONVERGENCE_COLUMNS",
     "bootstrap_mean_ci",
@@ -60,9 +61,8 @@ VOYAGE_COLUMNS = [
     "co2_foils_t",
 ]
 
-SUMMARY_COLUMNS = [
-    *KEY_COLUMNS,
-    "route_name",
+#: Statistics of a cell's savings, in :data:`SUMMARY_COLUMNS` after the key and route name.
+SAVING_SUMMARY_COLUMNS = [
     "n_voyages",
     "n_aborted",
     "mean_saving_pct",
@@ -73,6 +73,12 @@ SUMMARY_COLUMNS = [
     "ci95_high_pct",
     "retracted_time_pct",
     "emerged_time_pct",
+]
+
+SUMMARY_COLUMNS = [
+    *KEY_COLUMNS,
+    "route_name",
+    *SAVING_SUMMARY_COLUMNS,
     "aggregate_saving_pct",
     "mean_speed_kn",
     "mean_duration_h",

@@ -146,27 +146,37 @@ def _load_grid(path: Path) -> dict[str, list]:
     return out
 
 
+#: Arguments and options shared by ``run`` and ``sweep``.
+_STUDY_FILE = typer.Argument(..., metavar="STUDY.yaml", help="Study config.")
+_OUT = typer.Option(None, "--out", help="Output folder; default results/<name>.")
+_N_VOYAGES = typer.Option(None, "--n-voyages", min=1, help="Voyages per cell.")
+_JOBS = typer.Option(2, "--jobs", help="Worker processes (-1 = all cores).")
+_SEED = typer.Option(None, "--seed", min=0, help="Seed of the start-time draws.")
+_BACKEND = typer.Option("loky", "--backend", help="loky (local) or dask (cluster).")
+_PROGRESS = typer.Option(True, "--progress/--no-progress", help="Progress bar.")
+
+
 def register(app: typer.Typer) -> None:
     """Add the study commands to the top-level app."""
 
     @app.command("run", cls=StudyCommand)
     def run(
-        study_file: Path = typer.Argument(..., metavar="STUDY.yaml", help="Study config."),
-        out: Path = typer.Option(None, "--out", help="Output folder; default results/<name>."),
-        n_voyages: int = typer.Option(None, "--n-voyages", min=1, help="Voyages per cell."),
-        jobs: int = typer.Option(2, "--jobs", help="Worker processes (-1 = all cores)."),
-        seed: int = typer.Option(None, "--seed", min=0, help="Seed of the start-time draws."),
+        study_file: Path = _STUDY_FILE,
+        out: Path = _OUT,
+        n_voyages: int = _N_VOYAGES,
+        jobs: int = _JOBS,
+        seed: int = _SEED,
         hindcast: list[str] = typer.Option(
             None, "--hindcast", help="Hindcast files or globs replacing the study's: a.nc b.nc"
         ),
         brake_power_kw: list[float] = typer.Option(
             None, "--brake-power-kw", help="Brake powers without foils, kW: 686 1225 2150"
         ),
-        backend: str = typer.Option("loky", "--backend", help="loky (local) or dask (cluster)."),
+        backend: str = _BACKEND,
         scheduler: str = typer.Option(
             None, "--scheduler", help="Dask scheduler address, e.g. tcp://10.0.0.5:8786."
         ),
-        progress: bool = typer.Option(True, "--progress/--no-progress", help="Progress bar."),
+        progress: bool = _PROGRESS,
         chunk_voyages: int = typer.Option(
             None, "--chunk-voyages", min=1, help="Voyages per task (speed/memory, not results)."
         ),
@@ -184,7 +194,7 @@ def register(app: typer.Typer) -> None:
 
     @app.command("sweep", cls=StudyCommand)
     def sweep(
-        study_file: Path = typer.Argument(..., metavar="STUDY.yaml", help="Study config."),
+        study_file: Path = _STUDY_FILE,
         brake_power_kw: list[float] = typer.Option(
             None,
             "--brake-power-kw",
@@ -202,16 +212,16 @@ def register(app: typer.Typer) -> None:
             help="YAML mapping of keys to lists of values, swept like --set "
             "(e.g. 'retraction_hs_m: [5, 6]').",
         ),
-        out: Path = typer.Option(None, "--out", help="Output folder; default results/<name>."),
-        n_voyages: int = typer.Option(None, "--n-voyages", min=1, help="Voyages per cell."),
-        jobs: int = typer.Option(2, "--jobs", help="Worker processes (-1 = all cores)."),
-        seed: int = typer.Option(None, "--seed", min=0, help="Seed of the start-time draws."),
+        out: Path = _OUT,
+        n_voyages: int = _N_VOYAGES,
+        jobs: int = _JOBS,
+        seed: int = _SEED,
         hindcast: list[str] = typer.Option(
             None, "--hindcast", help="Hindcast files or globs replacing the study's."
         ),
-        backend: str = typer.Option("loky", "--backend", help="loky (local) or dask (cluster)."),
+        backend: str = _BACKEND,
         scheduler: str = typer.Option(None, "--scheduler", help="Dask scheduler address."),
-        progress: bool = typer.Option(True, "--progress/--no-progress", help="Progress bar."),
+        progress: bool = _PROGRESS,
         fmt: TableFormat = typer.Option(TableFormat.table, "--format", help="Summary format."),
     ) -> None:
         """Run a study over lists of values: the powers given, and a --set/--grid of other keys.

@@ -29,6 +29,19 @@ COLUMNS = [
 ]  # fmt: skip
 
 
+def _save(fig, path: Path | str, dpi: int) -> Path:
+    """Write ``fig`` to ``path`` through a temporary file in the same folder, then close it."""
+    import matplotlib.pyplot as plt
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
+    fig.savefig(tmp, dpi=dpi)
+    plt.close(fig)
+    tmp.replace(path)
+    return path
+
+
 def performance_frame(
     ship: ShipConfig,
     tables: PerformanceTables,
@@ -148,13 +161,7 @@ def plot_thrust_and_power(
     axes[1, 0].legend(fontsize=8)
     fig.suptitle(f"{ship.name}: foil thrust and brake power (wind 0), cf. route study Figs. 14-16")
     fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
-    fig.savefig(tmp, dpi=120)
-    plt.close(fig)
-    tmp.replace(path)
-    return path
+    return _save(fig, path, dpi=120)
 
 
 def plot_added_resistance_and_emergence(
@@ -194,10 +201,4 @@ def plot_added_resistance_and_emergence(
         a_.grid(alpha=0.3)
         a_.legend(fontsize=8)
     fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
-    fig.savefig(tmp, dpi=110)
-    plt.close(fig)
-    tmp.replace(path)
-    return path
+    return _save(fig, path, dpi=110)

@@ -8,8 +8,6 @@ backend: no display is needed.
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import matplotlib
@@ -19,6 +17,8 @@ matplotlib.use("Agg", force=False)
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
+
+from ._atomic import atomic_write  # noqa: E402
 
 __all__ = ["histogram_figure", "convergence_figure", "plot_study", "save_png"]
 
@@ -118,16 +118,11 @@ def convergence_figure(convergence: pd.DataFrame) -> matplotlib.figure.Figure:
 def save_png(fig: matplotlib.figure.Figure, path: Path | str, dpi: int = 120) -> Path:
     """Save a figure as PNG atomically and close it."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".png.tmp", dir=path.parent)
-    os.close(fd)
     try:
-        fig.savefig(tmp, dpi=dpi, format="png")
-        os.replace(tmp, path)
+        with atomic_write(path, suffix=".png.tmp", mode=None) as tmp:
+            fig.savefig(tmp, dpi=dpi, format="png")
     finally:
         plt.close(fig)
-        if os.path.exists(tmp):
-            os.remove(tmp)
     return path
 
 

@@ -9,8 +9,6 @@ and provenance in the attributes. :func:`rao_frame` flattens it to the CSV colum
 
 from __future__ import annotations
 
-import os
-import tempfile
 from datetime import datetime, timezone
 from pathlib import Path
 
@@ -19,6 +17,7 @@ import pandas as pd
 import xarray as xr
 
 from .. import __name__ as _pkg
+from .._atomic import atomic_write
 from ..config import ShipConfig, config_hash
 from ..constants import KNOT, G
 from ..errors import UserInputError
@@ -203,16 +202,8 @@ def rao_frame(ds: xr.Dataset) -> pd.DataFrame:
 def write_netcdf(ds: xr.Dataset, path: Path | str) -> Path:
     """Write a dataset to netCDF atomically (temporary file in the same folder, then rename)."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
+    with atomic_write(path) as tmp:
         ds.to_netcdf(tmp)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
     return path
 
 
@@ -256,15 +247,9 @@ def plot_fig7(ship: ShipConfig, path: Path | str, omega_rad_s: np.ndarray | None
     axes[0].legend(fontsize=8)
     fig.suptitle(f"{ship.name}: head seas; solid with foils, dashed without")
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=path.suffix, dir=path.parent)
-    os.close(fd)
     try:
-        fig.savefig(tmp, dpi=120)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
+        with atomic_write(path, suffix=path.suffix) as tmp:
+            fig.savefig(tmp, dpi=120)
     finally:
         plt.close(fig)
-        if os.path.exists(tmp):
-            os.unlink(tmp)
     return path

@@ -23,12 +23,11 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
-import tempfile
 from pathlib import Path
 
 import xarray as xr
 
+from .._atomic import atomic_write
 from ..config import ShipConfig, TablesConfig, config_hash
 from ..errors import ConfigError
 
@@ -96,19 +95,11 @@ def find_tables(
 def write_atomic(ds: xr.Dataset, path: Path | str) -> Path:
     """Write a Dataset to netCDF through a temporary file in the same folder, then rename."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".nc.tmp", dir=path.parent)
-    os.close(fd)
-    try:
-        encoding = {
-            v: {"zlib": True, "complevel": 4} for v in ds.data_vars if ds[v].dtype.kind in "fiu"
-        }
+    encoding = {
+        v: {"zlib": True, "complevel": 4} for v in ds.data_vars if ds[v].dtype.kind in "fiu"
+    }
+    with atomic_write(path, suffix=".nc.tmp", mode=0o644) as tmp:  # tables are shared data
         ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding)
-        os.chmod(tmp, 0o644)  # mkstemp makes it private; tables are shared data
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
     return path
 
 

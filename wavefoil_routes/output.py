@@ -144,6 +144,7 @@ def write_tables(
             os.close(fd)
             temps[name] = (Path(tmp), final)
             pq.write_table(_to_arrow(df, table_metadata(name, study_config, extra)), tmp)
+            os.chmod(tmp, 0o644)  # mkstemp makes files private; results are for sharing
         for tmp, final in temps.values():
             os.replace(tmp, final)
     except OSError as exc:

@@ -119,7 +119,7 @@ def save_png(fig: matplotlib.figure.Figure, path: Path | str, dpi: int = 120) ->
     """Save a figure as PNG atomically and close it."""
     path = Path(path)
     try:
-        with atomic_write(path, suffix=".png.tmp", mode=None) as tmp:
+        with atomic_write(path, suffix=".png.tmp") as tmp:
             fig.savefig(tmp, dpi=dpi, format="png")
     finally:
         plt.close(fig)

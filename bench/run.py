@@ -23,9 +23,19 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 
 
+def _cpu_model() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or ""
+
+
 def _machine() -> dict[str, str | int]:
     return {
-        "machine": f"{platform.machine()} {platform.processor() or ''}".strip(),
+        "machine": f"{platform.machine()} {_cpu_model()}".strip(),
         "machine_cores": os.cpu_count() or 0,
         "python": platform.python_version(),
         "date_utc": datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),

@@ -268,9 +268,7 @@ class ShipConfig(StrictModel):
 # Routes
 # --------------------------------------------------------------------------------------------
 
-LatLon = tuple[
-    Annotated[float, Field(ge=-90, le=90)], Annotated[float, Field(ge=-180, le=360)]
-]
+LatLon = tuple[Annotated[float, Field(ge=-90, le=90)], Annotated[float, Field(ge=-180, le=360)]]
 
 
 class RouteConfig(StrictModel):

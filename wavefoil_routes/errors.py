@@ -21,7 +21,7 @@ class ConfigError(UserInputError):
 
 
 class HindcastError(UserInputError):
-    """A hindcast file or field that cannot serve the request (missing variable, outside grid...)."""
+    """A hindcast file or field that cannot serve the request (missing variable, off grid...)."""
 
 
 class ModelError(WavefoilError, RuntimeError):

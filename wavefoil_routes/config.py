@@ -536,15 +536,12 @@ def _resolve_paths(model: StrictModel, base: Path) -> None:
         value = getattr(obj, chain[-1], None)
         if value is None:
             continue
-        if chain[-1] == "section":  # a packaged name, or a path to a CSV
-            if not str(value).lower().endswith(".csv"):
-                continue
-            p = Path(value)
-            setattr(obj, chain[-1], str(p if p.is_absolute() else (base / p).resolve()))
-            continue
         p = Path(value)
+        if chain[-1] == "section" and p.suffix.lower() != ".csv":
+            continue  # a packaged section name, not a path
         if not p.is_absolute():
-            setattr(obj, chain[-1], (base / p).resolve())
+            p = (base / p).resolve()
+        setattr(obj, chain[-1], str(p) if isinstance(value, str) else p)
     if isinstance(model, StudyConfig):
         files = []
         for f in model.hindcast.files:

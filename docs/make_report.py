@@ -545,9 +545,8 @@ def section_time_series(ship, hs_m: float, tp_s: float, speed_kn: float, heading
     from wavefoil_routes.foil import leishman_beddoes, quasi_static
     from wavefoil_routes.foil.geometry import foil_sections
     from wavefoil_routes.foil.kinematics import UnitSeriesGenerator, inflow, unit_coefficients
-    from wavefoil_routes.seastate.realisation import pm_components, sea_state_seed
     from wavefoil_routes.tables.build import _foil_spec, _geometry, hydro_grid, hydro_omega_grid
-    from wavefoil_routes.tables.thrust import time_base
+    from wavefoil_routes.tables.thrust import case_components, time_base
 
     settings = TablesConfig()
     u = speed_kn * KNOT
@@ -558,18 +557,14 @@ def section_time_series(ship, hs_m: float, tp_s: float, speed_kn: float, heading
     grid = hydro_grid(ship, np.array([u]), np.array([heading_rad]), hydro_omega_grid(settings))
     rao = grid.rao_function(u)
     # the first of the table build's realisations (tables/thrust.py case_thrust), same seeds
-    n_real = int(getattr(settings, "n_realisations", 1))
-    seeds = sea_state_seed(settings.seed, tp_s, heading_rad, u).spawn(n_real)
-    comps = pm_components(
-        1.0, tp_s, seeds[:1], settings.n_components, settings.omega_lo_frac,
-        settings.omega_hi_frac, settings.spreading_s,
-    )  # fmt: skip
+    dt, n_total = time_base(tp_s, heading_rad, u, float(geom.chord_m.min()), settings)
+    n_steps = int(math.ceil(n_total / settings.n_realisations))
+    comps = case_components(tp_s, heading_rad, u, n_steps * dt, settings)[0]
     omega, amp, phase = comps.omega[0], comps.amplitude[0], comps.phase[0]
     beta = heading_rad + comps.dtheta[0]
     h3, h5 = rao(omega, beta)
-    omega_e, coef = unit_coefficients(omega, amp, phase, beta, u, h3, h5, geom)
-    dt, n_total = time_base(tp_s, heading_rad, u, float(geom.chord_m.min()), settings)
-    n_steps = int(math.ceil(n_total / n_real))
+    snapped = None if comps.omega_e is None else comps.omega_e[0]
+    omega_e, coef = unit_coefficients(omega, amp, phase, beta, u, h3, h5, geom, snapped)
     gen = UnitSeriesGenerator(omega_e, coef, dt, n_steps)
     series = gen.chunk_at(0, n_steps)
     alpha, uin, qrate, wet = inflow(series, np.array([hs_m]), u, geom, settings.emergence_depth_m)

@@ -11,10 +11,12 @@ import numpy as np
 import pytest
 
 from wavefoil_routes.constants import G
+from wavefoil_routes.errors import UserInputError
 from wavefoil_routes.seastate.realisation import (
     elevation,
     encounter_frequency,
     pm_components,
+    pm_components_periodic,
     sea_state_seed,
 )
 from wavefoil_routes.seastate.spectrum import spectral_moment
@@ -98,3 +100,79 @@ def test_spread_directions_follow_cos2s():
     c = pm_components(1.0, 5 + np.arange(20.0), seeds, n_components=100, spreading_s=1.0)
     assert np.all(np.abs(c.dtheta) <= np.pi / 2)
     assert np.mean(np.cos(c.dtheta) ** 2) == pytest.approx(0.75, abs=0.02)
+
+
+# ------------------------------------------------------------------------------------------
+# Realisations periodic on their record (encounter frequencies on harmonics)
+# ------------------------------------------------------------------------------------------
+
+# quartering seas at speed: the encounter frequency is stationary at g / (2 U cos beta) = 0.75
+# rad/s, near the peak (0.70 rad/s), so many components are met at nearly one frequency
+_QUARTERING = dict(tp_s=9.0, heading_rad=np.radians(45.0), speed_m_s=18 * 0.514444)
+
+
+def _periodic(seed, period_s=2250.0, **case):
+    case = case or _QUARTERING
+    ss = sea_state_seed(seed, case["tp_s"], case["heading_rad"], case["speed_m_s"])
+    return pm_components_periodic(1.0, period_s=period_s, seed=ss, **case)
+
+
+@pytest.mark.parametrize(
+    "case",
+    [_QUARTERING, dict(tp_s=9.0, heading_rad=np.pi, speed_m_s=6.0),
+     dict(tp_s=7.0, heading_rad=np.pi / 2, speed_m_s=6.0),
+     dict(tp_s=12.0, heading_rad=0.0, speed_m_s=9.0)],
+)  # fmt: skip
+def test_periodic_encounter_frequencies_are_distinct_harmonics(case):
+    """omega_e = +-m 2 pi / T with distinct m >= 1, the sign of the Doppler-shifted frequency,
+    and the same components as pm_components otherwise (same bins, amplitudes, phases)."""
+    period = 2000.0
+    c = _periodic(5, period, **case)
+    m = c.omega_e[0] / (2 * np.pi / period)
+    np.testing.assert_allclose(m, np.round(m), atol=1e-9)
+    mi = np.abs(np.round(m)).astype(int)
+    assert mi.min() >= 1 and np.unique(mi).size == mi.size
+    we = encounter_frequency(c.omega[0], case["heading_rad"], case["speed_m_s"])
+    assert np.all(np.sign(c.omega_e[0]) == np.where(we < 0, -1, 1))
+    ss = sea_state_seed(5, case["tp_s"], case["heading_rad"], case["speed_m_s"])
+    ref = pm_components(1.0, case["tp_s"], [ss])
+    for name in ("omega", "amplitude", "phase"):
+        np.testing.assert_array_equal(getattr(c, name), getattr(ref, name))
+
+
+def test_periodic_snapping_is_within_half_a_harmonic_in_head_seas():
+    """Head seas: the encounter frequency rises steeply with omega, the components stay apart,
+    so each moves to its nearest harmonic (at most half the spacing 2 pi / T)."""
+    period = 2000.0
+    case = dict(tp_s=9.0, heading_rad=np.pi, speed_m_s=6.0)
+    c = _periodic(5, period, **case)
+    we = encounter_frequency(c.omega[0], np.pi, 6.0)
+    assert np.abs(c.omega_e[0] - we).max() <= 0.5 * 2 * np.pi / period + 1e-12
+
+
+def test_periodic_record_moments_are_exact_for_every_seed():
+    """Orthogonality of harmonics over one period: in quartering seas at speed the record
+    variance of the elevation at a point is sum a^2/2 = m0 (band) and the covariance between the
+    two foil positions (x 60 m, y +-5 m) is sum a^2/2 cos(k 10 m sin beta), to 1e-9, for any seed.
+    Random frequencies (no snapping) give record variances off by more than 5 % for some seeds
+    (the crowding near the stationary encounter frequency)."""
+    period, n = 2250.0, 9000
+    t = np.arange(n) * (period / n)
+    beta, u = _QUARTERING["heading_rad"], _QUARTERING["speed_m_s"]
+    off = []
+    for seed in range(6):
+        c = _periodic(seed, period)
+        za = elevation(c, beta, u, t, x_m=60.0, y_m=5.0)[0]
+        zb = elevation(c, beta, u, t, x_m=60.0, y_m=-5.0)[0]
+        half_a2 = 0.5 * c.amplitude[0] ** 2
+        assert np.mean(za**2) == pytest.approx(half_a2.sum(), rel=1e-9)
+        cov = np.sum(half_a2 * np.cos(c.k[0] * 10.0 * np.sin(beta)))
+        assert np.mean(za * zb) == pytest.approx(cov, rel=1e-9)
+        r = pm_components(1.0, _QUARTERING["tp_s"], [sea_state_seed(seed, 9.0, beta, u)])
+        off.append(np.mean(elevation(r, beta, u, t, x_m=60.0)[0] ** 2) / r.variance[0] - 1)
+    assert max(np.abs(off)) > 0.05
+
+
+def test_periodic_rejects_a_non_positive_record():
+    with pytest.raises(UserInputError, match="period_s"):
+        _periodic(1, 0.0)

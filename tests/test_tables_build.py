@@ -140,6 +140,22 @@ def test_two_seeds_give_mean_thrust_within_5_percent(ship, settings, head_sea_hy
     assert t1 > 0 and abs(t1 - t2) / abs(t1) < 0.05
 
 
+def test_two_seeds_agree_in_quartering_seas_at_speed(ship, settings):
+    """Where the encounter frequency is stationary near the spectral peak (18 kn, 45 deg, Tp 9 s:
+    g / (2 U cos beta) = 0.75 vs 0.70 rad/s), the realisation periodic on its record keeps the
+    two seeds within 5 % for both models (random frequencies gave 27 vs 12 kN here)."""
+    grid = hydro_grid(ship, np.array([18 * KNOT]), np.radians([45.0]), hydro_omega_grid(settings))
+    r = [
+        case_thrust(np.array([4.5]), 9.0, np.radians(45.0), 18 * KNOT, _geom(ship),
+                    grid.rao_function(18 * KNOT), settings.model_copy(update={"seed": s}))
+        for s in (20000101, 1)
+    ]  # fmt: skip
+    for m in (LB, QS):
+        t1, t2 = r[0]["foil_thrust_n"][m][0], r[1]["foil_thrust_n"][m][0]
+        assert t1 > 10e3 and abs(t1 - t2) / t1 < 0.05
+    assert r[0]["heave_std_m"][0] == pytest.approx(r[1]["heave_std_m"][0], rel=0.01)
+
+
 def test_heavy_stall_quasi_static_gives_less_thrust(ship, settings, head_sea_hydro):
     """Low speed, high sea (3 kn, Hs 4.5 m, Tp 9.1 s, head seas, route study Fig. 11): the
     quasi-static model loses the thrust in stall (static cc < 0 at 29-49 deg), L-B keeps more."""
@@ -210,7 +226,7 @@ def test_short_crested_sea_runs_and_spreads_the_head_sea_resistance(ship):
     energy to other headings lowers the head-sea added resistance; the thrust stays finite and
     of the long-crested order (the spread sea has less vertical excitation at the bow)."""
     lc = TablesConfig(record_peak_periods=20, n_omega_hydro=80)
-    sc = lc.model_copy(update={"spreading_s": 1.0})
+    sc = lc.model_copy(update={"spreading_s": 1.0, "realisation": "random-frequency"})
     a = direct_sea_state(ship, 3.0, 9.0, np.pi, 12 * KNOT, lc, models=(QS,))
     b = direct_sea_state(ship, 3.0, 9.0, np.pi, 12 * KNOT, sc, models=(QS,))
     assert 0 < b["added_resistance_n"] < a["added_resistance_n"]

@@ -421,7 +421,14 @@ class TablesConfig(StrictModel):
         default_factory=lambda: _grid(0, 18, 3)
     )
     seed: int = Field(20000101, ge=0, description="Base seed of the wave realisations")
-    n_components: int = Field(100, ge=8, le=2000, description="Wave components per sea state")
+    realisation: Literal["periodic", "random-frequency"] = Field(
+        "periodic",
+        description="Wave components: encounter harmonics of the record (long-crested) or "
+        "random frequencies in log bins",
+    )
+    n_components: int = Field(
+        100, ge=8, le=2000, description="Frequency bins (components) per sea state"
+    )
     omega_lo_frac: float = Field(0.5, gt=0, lt=1, description="Lowest component / peak freq.")
     omega_hi_frac: float = Field(5.0, gt=1, le=20, description="Highest component / peak freq.")
     record_peak_periods: float = Field(
@@ -429,7 +436,7 @@ class TablesConfig(StrictModel):
     )
     record_min_s: float = Field(600.0, ge=0, le=36000, description="Shortest record [s]")
     record_encounter_cap: float = Field(
-        3.0, ge=1, le=20, description="Record counts encounter periods of the peak, <= this x Tp"
+        1.0, ge=1, le=20, description="Record counts encounter periods of the peak, <= this x Tp"
     )
     n_realisations: int = Field(
         1, ge=1, le=200, description="Independent realisations the record is split into [-]"
@@ -461,6 +468,15 @@ class TablesConfig(StrictModel):
         if len(v) < 2 or any(b <= a for a, b in zip(v[:-1], v[1:], strict=True)):
             raise ValueError("grid must have at least two strictly increasing values")
         return v
+
+    @model_validator(mode="after")
+    def _periodic_is_long_crested(self) -> TablesConfig:
+        if self.realisation == "periodic" and self.spreading_s is not None:
+            raise ValueError(
+                "realisation 'periodic' is for long-crested seas; with spreading_s set "
+                "realisation: random-frequency"
+            )
+        return self
 
     @model_validator(mode="after")
     def _omega_covers_components(self) -> TablesConfig:

@@ -145,6 +145,7 @@ def unit_coefficients(
     heave_rao: NDArray,
     pitch_rao: NDArray,
     geom: SectionKinematicsGeometry,
+    omega_e: NDArray | None = None,
 ) -> tuple[NDArray, NDArray]:
     """Complex coefficients of every kinematic series, for the given component amplitudes.
 
@@ -159,6 +160,10 @@ def unit_coefficients(
         Complex RAOs of the ship (with foils) at each component: [m/m] and [rad/m].
     geom
         Section geometry.
+    omega_e
+        Encounter frequencies to use, ``(n_comp,)`` [rad/s]; default ``omega - k U cos(beta)``
+        (a realisation periodic on its record moves them to harmonics, see
+        :func:`wavefoil_routes.seastate.realisation.pm_components_periodic`).
 
     Returns
     -------
@@ -169,7 +174,8 @@ def unit_coefficients(
         parts, section ``s`` at columns ``4s..4s+3``), then heave, pitch and pitch rate.
     """
     k = omega**2 / G
-    omega_e = omega - k * speed_m_s * np.cos(beta)
+    if omega_e is None:
+        omega_e = omega - k * speed_m_s * np.cos(beta)
     a = amplitude * np.exp(1j * phase)
     cb, sb = np.cos(beta), np.sin(beta)
     x, y, z = geom.x_m[None, :], geom.y_m[None, :], geom.z_m[None, :]

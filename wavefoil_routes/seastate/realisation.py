@@ -22,6 +22,12 @@ Choices, and why
   the realisation equals ``m0`` up to the (tiny) energy outside the band and the mean of any
   quadratic quantity converges faster than with Rayleigh amplitudes.
 * **Phases**: uniform on ``0..2 pi``.
+* **Periodic on the record** (:func:`pm_components_periodic`, long-crested; the table build's
+  default): the same components with each encounter frequency moved to a distinct harmonic of
+  the record's fundamental frequency, so that over the record all second moments at all points
+  of the ship are exact for any phases. Behind the beam the Doppler relation is stationary at
+  ``omega = g / (2 U cos beta)``; there random frequencies crowd at one encounter frequency and
+  the record statistics depend on the phases (docs/tables.md, section 3).
 * **Directions** (short-crested seas only): one direction per frequency drawn from ``D`` (the
   single-summation method), which keeps the realisation ergodic; long-crested by default.
 * **Seeds**: every sea state draws from its own :class:`numpy.random.SeedSequence`, built from the
@@ -54,6 +60,7 @@ __all__ = [
     "WaveComponents",
     "sea_state_seed",
     "pm_components",
+    "pm_components_periodic",
     "encounter_frequency",
     "elevation",
 ]
@@ -73,12 +80,16 @@ class WaveComponents:
         Random phase. [rad]
     dtheta
         Direction of travel relative to the mean wave direction (0 when long-crested). [rad]
+    omega_e
+        Encounter frequency to use instead of ``omega - k U cos(beta)``, or ``None``: set by
+        :func:`pm_components_periodic`, which moves it to a harmonic of the record. [rad/s]
     """
 
     omega: NDArray
     amplitude: NDArray
     phase: NDArray
     dtheta: NDArray
+    omega_e: NDArray | None = None
 
     @property
     def k(self) -> NDArray:
@@ -201,6 +212,84 @@ def pm_components(
     return WaveComponents(omega, np.sqrt(2.0 * energy), phase, dtheta)
 
 
+def pm_components_periodic(
+    hs_m: float,
+    tp_s: float,
+    heading_rad: float,
+    speed_m_s: float,
+    period_s: float,
+    seed: np.random.SeedSequence,
+    n_components: int = 100,
+    omega_lo_frac: float = 0.5,
+    omega_hi_frac: float = 5.0,
+) -> WaveComponents:
+    """Long-crested PM components met at distinct harmonics of a record's fundamental frequency.
+
+    The components of :func:`pm_components` (same bins, frequencies, amplitudes and phases for the
+    same seed), with each encounter frequency ``omega - k U cos(beta)`` moved to a distinct
+    harmonic ``+-m 2 pi / period_s`` (``m >= 1``): so over a record of exactly ``period_s`` the
+    components are orthogonal, and the record mean of any product of two linear responses, at any
+    points of the ship, equals its ensemble mean whatever the phases.
+
+    Why: behind the beam the encounter frequency is stationary at ``omega = g / (2 U cos beta)``,
+    so in following and quartering seas at speed many components are met at nearly one frequency;
+    their sum's amplitude then depends on their relative phases, and even the variance of a
+    record scatters from seed to seed (+-15 % for heave at 18 kn, 45 deg, Tp 9 s; tables docs).
+
+    Snapping: the largest component takes the harmonic nearest its encounter frequency, then the
+    others in order of energy the nearest free one. A component moves by half a harmonic spacing
+    where the spectrum is sparse and by a few spacings where encounter frequencies crowd; the
+    absolute frequency, the wavenumber and so the RAOs and the spatial phases stay those of the
+    bin. This is the resolution a record of length ``period_s`` has anyway: it cannot tell apart
+    frequencies closer than ``2 pi / period_s``.
+
+    Parameters
+    ----------
+    hs_m, tp_s
+        Significant wave height [m] and peak period [s].
+    heading_rad, speed_m_s
+        Relative heading (0 following seas) [rad] and ship speed [m/s].
+    period_s
+        Record length the realisation is periodic on. [s]
+    seed
+        Seed sequence of the sea state (:func:`sea_state_seed`).
+    n_components, omega_lo_frac, omega_hi_frac
+        As in :func:`pm_components`.
+
+    Returns
+    -------
+    WaveComponents
+        Arrays of shape ``(1, n_components)`` with ``omega_e`` set.
+    """
+    if period_s <= 0:
+        raise UserInputError(f"period_s must be > 0 (got {period_s})")
+    comps = pm_components(hs_m, tp_s, [seed], n_components, omega_lo_frac, omega_hi_frac)
+    dw = 2 * np.pi / period_s
+    we = encounter_frequency(comps.omega[0], heading_rad, speed_m_s)
+    harmonic = _distinct_harmonics(np.abs(we) / dw, comps.amplitude[0])
+    omega_e = np.where(we < 0, -1.0, 1.0) * harmonic * dw
+    return WaveComponents(comps.omega, comps.amplitude, comps.phase, comps.dtheta, omega_e[None, :])
+
+
+def _distinct_harmonics(target: NDArray, amplitude: NDArray) -> NDArray:
+    """Distinct integers ``>= 1`` nearest ``target``, the largest ``amplitude`` served first."""
+    used: set[int] = set()
+    out = np.empty(target.size)
+    for j in np.argsort(-amplitude, kind="stable"):
+        k0 = max(1, int(np.floor(target[j] + 0.5)))
+        d = 0
+        while True:  # nearest free: k0, then the closer of k0 -+ d first
+            pair = {k0 - d, k0 + d}
+            cands = sorted((k for k in pair if k >= 1), key=lambda k: abs(k - target[j]))
+            free = [k for k in cands if k not in used]
+            if free:
+                break
+            d += 1
+        used.add(free[0])
+        out[j] = free[0]
+    return out
+
+
 def encounter_frequency(omega_rad_s: ArrayLike, heading_rad: ArrayLike, speed_m_s: ArrayLike):
     """Encounter frequency ``omega - k U cos(beta)`` in deep water (conventions). [rad/s]"""
     omega = np.asarray(omega_rad_s, dtype=float)
@@ -220,7 +309,7 @@ def elevation(
     Parameters
     ----------
     comps
-        Components, ``(n_states, n_components)``.
+        Components, ``(n_states, n_components)``; their ``omega_e`` is used when set.
     heading_rad, speed_m_s
         Mean relative heading [rad] and ship speed [m/s], scalars or ``(n_states,)``.
     t_s
@@ -235,7 +324,7 @@ def elevation(
     """
     beta = np.asarray(heading_rad, dtype=float).reshape(-1, 1) + comps.dtheta
     u = np.asarray(speed_m_s, dtype=float).reshape(-1, 1)
-    we = comps.omega - comps.k * u * np.cos(beta)
+    we = comps.omega - comps.k * u * np.cos(beta) if comps.omega_e is None else comps.omega_e
     ph = comps.phase - comps.k * (x_m * np.cos(beta) + y_m * np.sin(beta))
     t = np.asarray(t_s, dtype=float)
     return np.einsum("sj,sjt->st", comps.amplitude, np.cos(we[..., None] * t + ph[..., None]))

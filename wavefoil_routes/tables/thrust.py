@@ -16,17 +16,19 @@ chunk to chunk); model 1, which has no memory, is evaluated inside the kinematic
   of all sections [rad];
 * ``heave_std_m``, ``pitch_std_rad``: standard deviation of the ship's heave and pitch [m, rad].
 
-Realisations: the record may be split into ``n_realisations`` independent realisations (children
-``SeedSequence.spawn`` of the sea state's seed), each starting the dynamic-stall state afresh;
-the default is one.
+Realisations (:func:`case_components`): by default one per case, periodic on its record
+(encounter frequencies on the record's harmonics, so its second moments are exact whatever the
+seed); the record may be split into ``n_realisations`` independent realisations (children
+``SeedSequence.spawn`` of the sea state's seed), each periodic on its own part and starting the
+dynamic-stall state afresh.
 
 Time base of a case (deterministic in the case's values, so any sub-grid reproduces it):
 ``dt = min(max_step_s, T_e / steps_per_encounter_period, max_semichords_per_step c_min /
 (2 (U + 2 m/s)))`` with ``T_e`` the shortest encounter period of the components up to 2.5
-omega_p, and a record of ``max(record_min_s, record_peak_periods T_ref)`` with ``T_ref`` the
-encounter period of the spectral peak, but no shorter than Tp and no longer than
-``record_encounter_cap`` Tp: in following and quartering seas at speed the peak is met slowly,
-and a record counted in peak periods would hold few encounters (seed scatter, docs/tables.md).
+omega_p, and a record of ``max(record_min_s, record_peak_periods T_ref)`` with ``T_ref = Tp``
+by default; ``record_encounter_cap`` > 1 lets ``T_ref`` be the encounter period of the spectral
+peak, up to that many Tp (long in following seas at speed; with the periodic realisation the
+accuracy does not need it, docs/tables.md section 5).
 """
 
 from __future__ import annotations
@@ -48,10 +50,22 @@ from ..foil.kinematics import (
     inflow,
     unit_coefficients,
 )
-from ..seastate.realisation import pm_components, sea_state_seed
+from ..seastate.realisation import (
+    WaveComponents,
+    pm_components,
+    pm_components_periodic,
+    sea_state_seed,
+)
 from .lookup import THRUST_MODELS, fold_heading
 
-__all__ = ["FoilModelSpec", "time_base", "case_thrust", "CHUNK_STEPS", "U_ORBITAL_REF_M_S"]
+__all__ = [
+    "FoilModelSpec",
+    "time_base",
+    "case_components",
+    "case_thrust",
+    "CHUNK_STEPS",
+    "U_ORBITAL_REF_M_S",
+]
 
 #: Steps per streamed chunk (fixed: the result must not depend on it, and it does not).
 CHUNK_STEPS = 4096
@@ -94,6 +108,37 @@ def time_base(
     t_ref = min(max(2 * np.pi / max(wep, 1e-12), tp_s), settings.record_encounter_cap * tp_s)
     record = max(settings.record_min_s, settings.record_peak_periods * t_ref)
     return float(dt), int(math.ceil(record / dt))
+
+
+def case_components(
+    tp_s: float, heading_rad: float, speed_m_s: float, record_s: float, settings: TablesConfig
+) -> list[WaveComponents]:
+    """Unit-Hs wave components of each of a case's ``n_realisations`` realisations.
+
+    ``settings.realisation`` ``"periodic"`` (long-crested only): encounter frequencies on the
+    harmonics of the realisation's record ``record_s``
+    (:func:`~wavefoil_routes.seastate.realisation.pm_components_periodic`); ``"random-frequency"``:
+    one random frequency per logarithmic bin of absolute frequency
+    (:func:`~wavefoil_routes.seastate.realisation.pm_components`). Seeds are the children of the
+    sea state's seed (:func:`~wavefoil_routes.seastate.realisation.sea_state_seed`).
+    """
+    seeds = sea_state_seed(settings.seed, tp_s, heading_rad, speed_m_s).spawn(
+        settings.n_realisations
+    )
+    band = (settings.n_components, settings.omega_lo_frac, settings.omega_hi_frac)
+    if settings.realisation == "periodic":
+        return [
+            pm_components_periodic(1.0, tp_s, heading_rad, speed_m_s, record_s, ss, *band)
+            for ss in seeds
+        ]
+    comps = pm_components(
+        1.0, tp_s, seeds, settings.n_components, settings.omega_lo_frac,
+        settings.omega_hi_frac, settings.spreading_s,
+    )  # fmt: skip
+    return [
+        WaveComponents(comps.omega[[r]], comps.amplitude[[r]], comps.phase[[r]], comps.dtheta[[r]])
+        for r in range(len(seeds))
+    ]
 
 
 @lru_cache(maxsize=8)
@@ -169,16 +214,12 @@ def case_thrust(
     if run_lb:
         from ..foil.leishman_beddoes import LBState, leishman_beddoes_stats
     ship_sq = np.zeros(2)
-    seeds = sea_state_seed(settings.seed, tp_s, beta0, speed_m_s).spawn(n_real)
-    comps = pm_components(
-        1.0, tp_s, seeds, settings.n_components, settings.omega_lo_frac,
-        settings.omega_hi_frac, settings.spreading_s,
-    )  # fmt: skip
-    for r in range(n_real):
-        omega, amp, phase = comps.omega[r], comps.amplitude[r], comps.phase[r]
-        beta = beta0 + comps.dtheta[r]
+    for comps in case_components(tp_s, beta0, speed_m_s, steps_each * dt, settings):
+        omega, amp, phase = comps.omega[0], comps.amplitude[0], comps.phase[0]
+        beta = beta0 + comps.dtheta[0]
         h3, h5 = rao(omega, fold_heading(beta))
-        omega_e, coef = unit_coefficients(omega, amp, phase, beta, speed_m_s, h3, h5, g)
+        snapped = None if comps.omega_e is None else comps.omega_e[0]
+        omega_e, coef = unit_coefficients(omega, amp, phase, beta, speed_m_s, h3, h5, g, snapped)
         gen = UnitSeriesGenerator(omega_e, coef, dt, min(CHUNK_STEPS, steps_each))
         lb_state = LBState.new(nb) if run_lb else None  # each realisation starts afresh
         n0 = 0

@@ -145,3 +145,20 @@ def test_readme_glossary_covers_ship_keys():
         f"{m.__name__}.{key}" for m in models for key in m.model_fields if f"`{key}`" not in text
     ]
     assert not missing, f"README glossary lacks {missing}"
+
+
+def test_periodic_realisation_refuses_short_crested_seas(capsys, tmp_path, configs):
+    """A periodic realisation snaps each component's Doppler-shifted frequency, which needs one
+    wave direction: with spreading the table settings must name random frequencies (exit 2),
+    and with that they are accepted."""
+    from wavefoil_routes.config import TablesConfig
+
+    bad = tmp_path / "s.yaml"
+    bad.write_text("spreading_s: 1.0\n")
+    ship = str(configs / "ship" / "general_cargo.yaml")
+    code = main(["tables", "build", ship, "--settings", str(bad), "--out", str(tmp_path)])
+    assert code == 2
+    assert "realisation: random-frequency" in capsys.readouterr().err
+    assert not list(tmp_path.glob("*.nc"))
+    ok = TablesConfig(spreading_s=1.0, realisation="random-frequency")
+    assert ok.spreading_s == 1.0

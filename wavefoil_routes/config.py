@@ -473,8 +473,8 @@ class TablesConfig(StrictModel):
     def _periodic_is_long_crested(self) -> TablesConfig:
         if self.realisation == "periodic" and self.spreading_s is not None:
             raise ValueError(
-                "realisation 'periodic' is for long-crested seas; with spreading_s set "
-                "realisation: random-frequency"
+                "realisation 'periodic' needs long-crested seas; with spreading_s, "
+                "set 'realisation: random-frequency'"
             )
         return self
 

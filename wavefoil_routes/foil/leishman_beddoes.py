@@ -682,109 +682,21 @@ def _lb_block(
 
 
 @numba.njit(cache=True)
-def _lb_serial(
-    alpha,
-    speed,
-    qrate,
-    has_q,
-    wet,
-    has_wet,
-    dt,
-    chord,
-    kh,
-    inv_pia,
-    par,
-    dyn,
-    stat,
-    st,
-    mode,
-    cn_o,
-    cc_o,
-    cl_o,
-    cd_o,
-    acc,
-):  # noqa: E501
-    nb = alpha.shape[1]
+def _lb_serial(args):
+    """All sections, block after block; ``args`` are :func:`_lb_block`'s after ``b0, b1``."""
+    nb = args[0].shape[1]
     for b0 in range(0, nb, _BLOCK):
-        b1 = min(b0 + _BLOCK, nb)
-        _lb_block(
-            b0,
-            b1,
-            alpha,
-            speed,
-            qrate,
-            has_q,
-            wet,
-            has_wet,
-            dt,
-            chord,
-            kh,
-            inv_pia,
-            par,
-            dyn,
-            stat,
-            st,
-            mode,
-            cn_o,
-            cc_o,
-            cl_o,
-            cd_o,
-            acc,
-        )  # noqa: E501
+        _lb_block(b0, min(b0 + _BLOCK, nb), *args)
 
 
 @numba.njit(cache=True, parallel=True)
-def _lb_parallel(
-    alpha,
-    speed,
-    qrate,
-    has_q,
-    wet,
-    has_wet,
-    dt,
-    chord,
-    kh,
-    inv_pia,
-    par,
-    dyn,
-    stat,
-    st,
-    mode,
-    cn_o,
-    cc_o,
-    cl_o,
-    cd_o,
-    acc,
-):  # noqa: E501
-    nb = alpha.shape[1]
+def _lb_parallel(args):
+    """As :func:`_lb_serial`, blocks spread over threads (sections are independent)."""
+    nb = args[0].shape[1]
     nblk = (nb + _BLOCK - 1) // _BLOCK
     for k in numba.prange(nblk):
         b0 = k * _BLOCK
-        b1 = min(b0 + _BLOCK, nb)
-        _lb_block(
-            b0,
-            b1,
-            alpha,
-            speed,
-            qrate,
-            has_q,
-            wet,
-            has_wet,
-            dt,
-            chord,
-            kh,
-            inv_pia,
-            par,
-            dyn,
-            stat,
-            st,
-            mode,
-            cn_o,
-            cc_o,
-            cl_o,
-            cd_o,
-            acc,
-        )  # noqa: E501
+        _lb_block(b0, min(b0 + _BLOCK, nb), *args)
 
 
 # --------------------------------------------------------------------------------------------
@@ -1014,8 +926,8 @@ def leishman_beddoes(
                     f"out arrays must be float64, C-contiguous, shape {alpha.shape}"
                 )
     fn = _lb_parallel if parallel else _lb_serial
-    fn(alpha, speed, q, has_q, wet, has_wet, dt, chord, kh, inv_pia, par, data.dyn, data.stat,
-       state.values, 0, *out, np.zeros((N_ACC, 1)))  # fmt: skip
+    fn((alpha, speed, q, has_q, wet, has_wet, dt, chord, kh, inv_pia, par, data.dyn, data.stat,
+        state.values, 0, *out, np.zeros((N_ACC, 1))))  # fmt: skip
     if idx is not None:
         out = [x[idx] for x in out]
         if given is not None:
@@ -1068,6 +980,6 @@ def leishman_beddoes_stats(
         dt = dt / m
     dummy = np.zeros((1, 1))
     fn = _lb_parallel if parallel else _lb_serial
-    fn(alpha, speed, q, has_q, wet, has_wet, dt, chord, kh, inv_pia, par, data.dyn, data.stat,
-       state.values, 1, dummy, dummy, dummy, dummy, stats.sums)  # fmt: skip
+    fn((alpha, speed, q, has_q, wet, has_wet, dt, chord, kh, inv_pia, par, data.dyn, data.stat,
+        state.values, 1, dummy, dummy, dummy, dummy, stats.sums))  # fmt: skip
     return stats

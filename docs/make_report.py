@@ -544,9 +544,9 @@ def section_time_series(ship, hs_m: float, tp_s: float, speed_kn: float, heading
     from wavefoil_routes.constants import KNOT, RHO_WATER
     from wavefoil_routes.foil import leishman_beddoes, quasi_static
     from wavefoil_routes.foil.geometry import foil_sections
-    from wavefoil_routes.foil.kinematics import UnitSeriesGenerator, inflow, unit_coefficients
+    from wavefoil_routes.foil.kinematics import inflow
     from wavefoil_routes.tables.build import _foil_spec, _geometry, hydro_grid, hydro_omega_grid
-    from wavefoil_routes.tables.thrust import case_components, time_base
+    from wavefoil_routes.tables.thrust import case_components, series_generator, time_base
 
     settings = TablesConfig()
     u = speed_kn * KNOT
@@ -560,12 +560,7 @@ def section_time_series(ship, hs_m: float, tp_s: float, speed_kn: float, heading
     dt, n_total = time_base(tp_s, heading_rad, u, float(geom.chord_m.min()), settings)
     n_steps = int(math.ceil(n_total / settings.n_realisations))
     comps = case_components(tp_s, heading_rad, u, n_steps * dt, settings)[0]
-    omega, amp, phase = comps.omega[0], comps.amplitude[0], comps.phase[0]
-    beta = heading_rad + comps.dtheta[0]
-    h3, h5 = rao(omega, beta)
-    snapped = None if comps.omega_e is None else comps.omega_e[0]
-    omega_e, coef = unit_coefficients(omega, amp, phase, beta, u, h3, h5, geom, snapped)
-    gen = UnitSeriesGenerator(omega_e, coef, dt, n_steps)
+    gen = series_generator(comps, heading_rad, u, geom, rao, dt, n_steps)
     series = gen.chunk_at(0, n_steps)
     alpha, uin, qrate, wet = inflow(series, np.array([hs_m]), u, geom, settings.emergence_depth_m)
     chord = geom.chord_m

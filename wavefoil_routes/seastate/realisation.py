@@ -47,6 +47,7 @@ Jefferys, E. R. (1987). Directional seas should be ergodic. Applied Ocean Resear
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
@@ -90,6 +91,14 @@ class WaveComponents:
     phase: NDArray
     dtheta: NDArray
     omega_e: NDArray | None = None
+
+    def encounter(self, heading_rad: ArrayLike, speed_m_s: ArrayLike) -> NDArray:
+        """Encounter frequencies: ``omega_e`` when set, else ``omega - k U cos(beta + dtheta)``
+        for the mean relative heading and speed (scalars or ``(n_states,)``). [rad/s]"""
+        if self.omega_e is not None:
+            return self.omega_e
+        beta = np.asarray(heading_rad, dtype=float).reshape(-1, 1) + self.dtheta
+        return encounter_frequency(self.omega, beta, np.asarray(speed_m_s, float).reshape(-1, 1))
 
     @property
     def k(self) -> NDArray:
@@ -277,16 +286,15 @@ def _distinct_harmonics(target: NDArray, amplitude: NDArray) -> NDArray:
     out = np.empty(target.size)
     for j in np.argsort(-amplitude, kind="stable"):
         k0 = max(1, int(np.floor(target[j] + 0.5)))
-        d = 0
-        while True:  # nearest free: k0, then the closer of k0 -+ d first
-            pair = {k0 - d, k0 + d}
-            cands = sorted((k for k in pair if k >= 1), key=lambda k: abs(k - target[j]))
-            free = [k for k in cands if k not in used]
-            if free:
-                break
-            d += 1
-        used.add(free[0])
-        out[j] = free[0]
+        side = 1 if target[j] > k0 else -1  # the nearer neighbour of k0 first
+        k = next(
+            k
+            for d in itertools.count()
+            for k in (k0 + side * d, k0 - side * d)
+            if k >= 1 and k not in used
+        )
+        used.add(k)
+        out[j] = k
     return out
 
 
@@ -323,8 +331,7 @@ def elevation(
         Elevation, shape ``(n_states, n_times)``. [m]
     """
     beta = np.asarray(heading_rad, dtype=float).reshape(-1, 1) + comps.dtheta
-    u = np.asarray(speed_m_s, dtype=float).reshape(-1, 1)
-    we = comps.omega - comps.k * u * np.cos(beta) if comps.omega_e is None else comps.omega_e
+    we = comps.encounter(heading_rad, speed_m_s)
     ph = comps.phase - comps.k * (x_m * np.cos(beta) + y_m * np.sin(beta))
     t = np.asarray(t_s, dtype=float)
     return np.einsum("sj,sjt->st", comps.amplitude, np.cos(we[..., None] * t + ph[..., None]))

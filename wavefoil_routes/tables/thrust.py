@@ -62,6 +62,7 @@ __all__ = [
     "FoilModelSpec",
     "time_base",
     "case_components",
+    "series_generator",
     "case_thrust",
     "CHUNK_STEPS",
     "U_ORBITAL_REF_M_S",
@@ -141,6 +142,28 @@ def case_components(
     ]
 
 
+def series_generator(
+    comps: WaveComponents,
+    heading_rad: float,
+    speed_m_s: float,
+    geom: SectionKinematicsGeometry,
+    rao: RaoFunction,
+    dt_s: float,
+    chunk: int,
+) -> UnitSeriesGenerator:
+    """The unit-Hs kinematic series of one realisation (``comps`` of one sea state, ``(1, n)``):
+    RAOs with foils at each component's frequency and relative heading, the coefficients of
+    :func:`~wavefoil_routes.foil.kinematics.unit_coefficients` at the components' encounter
+    frequencies, evaluated ``chunk`` steps of ``dt_s`` at a time."""
+    omega, beta = comps.omega[0], heading_rad + comps.dtheta[0]
+    h3, h5 = rao(omega, fold_heading(beta))
+    omega_e = comps.encounter(heading_rad, speed_m_s)[0]
+    _, coef = unit_coefficients(
+        omega, comps.amplitude[0], comps.phase[0], beta, speed_m_s, h3, h5, geom, omega_e
+    )
+    return UnitSeriesGenerator(omega_e, coef, dt_s, chunk)
+
+
 @lru_cache(maxsize=8)
 def _qs_table(section: str, aspect_ratio: float, reynolds_number: float | None):
     from ..foil.kinematics import quasi_static_table
@@ -215,12 +238,7 @@ def case_thrust(
         from ..foil.leishman_beddoes import LBState, leishman_beddoes_stats
     ship_sq = np.zeros(2)
     for comps in case_components(tp_s, beta0, speed_m_s, steps_each * dt, settings):
-        omega, amp, phase = comps.omega[0], comps.amplitude[0], comps.phase[0]
-        beta = beta0 + comps.dtheta[0]
-        h3, h5 = rao(omega, fold_heading(beta))
-        snapped = None if comps.omega_e is None else comps.omega_e[0]
-        omega_e, coef = unit_coefficients(omega, amp, phase, beta, speed_m_s, h3, h5, g, snapped)
-        gen = UnitSeriesGenerator(omega_e, coef, dt, min(CHUNK_STEPS, steps_each))
+        gen = series_generator(comps, beta0, speed_m_s, g, rao, dt, min(CHUNK_STEPS, steps_each))
         lb_state = LBState.new(nb) if run_lb else None  # each realisation starts afresh
         n0 = 0
         while n0 < steps_each:

@@ -26,6 +26,9 @@ from .strip_theory import ship_strip_model, solve_motions
 
 __all__ = ["rao_table", "rao_frame", "write_netcdf", "plot_fig7", "CSV_COLUMNS"]
 
+#: Phase convention of the RAO phases (docs/seakeeping.md).
+PHASE = "phase lead re wave crest at LCG"
+
 #: Columns of ``wavefoil-routes hydro rao --format csv``.
 CSV_COLUMNS = [
     "foils",
@@ -102,31 +105,24 @@ def rao_table(
         heave = np.broadcast_to(sol.heave, shape)
         pitch = np.broadcast_to(sol.pitch, shape)
         label = "with foils" if with_foils else "without foils"
-        data[f"heave_amp_{case}"] = (
-            dims,
-            np.abs(heave),
-            {"long_name": f"heave RAO amplitude, {label}", "units": "m/m"},
+        variables = (
+            ("heave_amp", np.abs(heave), "heave RAO amplitude", "m/m"),
+            ("heave_phase", np.rad2deg(np.angle(heave)), f"heave {PHASE}", "degree"),
+            (
+                "pitch_amp",
+                np.rad2deg(np.abs(pitch)),
+                "pitch RAO amplitude (bow down +)",
+                "degree/m",
+            ),
+            ("pitch_phase", np.rad2deg(np.angle(pitch)), f"pitch {PHASE}", "degree"),
+            ("added_resistance_qtf", qtf / 1e3, "added resistance R_aw / zeta_a^2", "kN/m^2"),
         )
-        data[f"heave_phase_{case}"] = (
-            dims,
-            np.rad2deg(np.angle(heave)),
-            {"long_name": f"heave phase lead re wave crest at LCG, {label}", "units": "degree"},
-        )
-        data[f"pitch_amp_{case}"] = (
-            dims,
-            np.rad2deg(np.abs(pitch)),
-            {"long_name": f"pitch RAO amplitude (bow down +), {label}", "units": "degree/m"},
-        )
-        data[f"pitch_phase_{case}"] = (
-            dims,
-            np.rad2deg(np.angle(pitch)),
-            {"long_name": f"pitch phase lead re wave crest at LCG, {label}", "units": "degree"},
-        )
-        data[f"added_resistance_qtf_{case}"] = (
-            dims,
-            qtf / 1e3,
-            {"long_name": f"added resistance R_aw / zeta_a^2, {label}", "units": "kN/m^2"},
-        )
+        for name, values, long_name, units in variables:
+            data[f"{name}_{case}"] = (
+                dims,
+                values,
+                {"long_name": f"{long_name}, {label}", "units": units},
+            )
     data["omega_e"] = (dims, omega_e.copy(), {"long_name": "encounter frequency", "units": "rad/s"})
     data["wavelength"] = (
         ("frequency",),

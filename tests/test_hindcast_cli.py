@@ -97,7 +97,7 @@ def test_track_on_new_cds_file_equals_sample(capsys, tmp_path):
     assert "source: era5-cds" in info
 
 
-def _one_line_exit_2(capsys, *args, match: str):
+def assert_one_line_exit_2(capsys, *args, match: str):
     code, out, err = run(capsys, *args)
     assert code == 2, (out, err)
     assert err.count("\n") == 1 and match in err, err
@@ -112,18 +112,20 @@ def test_clear_errors(capsys, tmp_path):
         ds.load().drop_vars("pp1d").to_netcdf(tmp_path / "noperiod.nc")
         small = ds.load().sel(latitude=slice(52, 42))  # Biscay only
         small.to_netcdf(tmp_path / "biscay.nc")
-    _one_line_exit_2(capsys, *base, "--hindcast", tmp_path / "noperiod.nc", match="no wave period")
-    _one_line_exit_2(
+    assert_one_line_exit_2(
+        capsys, *base, "--hindcast", tmp_path / "noperiod.nc", match="no wave period"
+    )
+    assert_one_line_exit_2(
         capsys, *base[:6], "2016-01-15T06:00", *base[7:], "--hindcast", year, match="outside the"
     )
-    _one_line_exit_2(
+    assert_one_line_exit_2(
         capsys, *base, "--hindcast", tmp_path / "biscay.nc", match="outside the wave grid"
     )
     bad = tmp_path / "corrupt.nc"
     bad.write_bytes(b"\x89HDF\r\n\x1a\n" + b"\x00" * 200)
-    _one_line_exit_2(capsys, *base, "--hindcast", bad, match="not a readable netCDF file")
-    _one_line_exit_2(capsys, "hindcast", "info", bad, match="corrupt.nc")
-    _one_line_exit_2(capsys, *base[:4], "Z", *base[5:], match="--route Z")
+    assert_one_line_exit_2(capsys, *base, "--hindcast", bad, match="not a readable netCDF file")
+    assert_one_line_exit_2(capsys, "hindcast", "info", bad, match="corrupt.nc")
+    assert_one_line_exit_2(capsys, *base[:4], "Z", *base[5:], match="--route Z")
 
 
 def test_synth_writes_packed_years(capsys, tmp_path):
@@ -141,5 +143,5 @@ def test_synth_writes_packed_years(capsys, tmp_path):
     with xr.open_dataset(files[1], mask_and_scale=False) as ds:
         assert ds.attrs["wavefoil_routes_synthetic"] == "yes"
         assert ds.u10.dtype == np.int16 and ds.u10.encoding.get("zlib")
-    _one_line_exit_2(capsys, "hindcast", "synth", "--out", tmp_path, "--start", "2003-01-01",
+    assert_one_line_exit_2(capsys, "hindcast", "synth", "--out", tmp_path, "--start", "2003-01-01",
                      "--end", "2002-01-01", match="not after")  # fmt: skip

@@ -325,3 +325,69 @@ def test_wigley_head_sea_peak_vs_journee(reference, hull, fn):
     q = pressure_integration(m, sol) + faltinsen_reflection(m.hull, u, np.pi, omega, rho=1000.0)
     ratio = q.max() / (1000.0 * G * beam**2 / length) / measured
     assert 1 / 1.5 < ratio < 1.5
+
+
+@pytest.fixture(scope="module")
+def s175(reference):
+    """S175 strip model from the VERES run's own sections (tests/data/hydro/validation), each
+    station's half-breadths put on common waterlines 0-11 m (zero below its lowest point), in
+    sea water, r55 = 42.0 m as in that run."""
+    import pandas as pd
+
+    off = pd.read_csv(reference / "hydro/validation/s175_shipx_offsets.csv", comment="#")
+    zs = np.linspace(0.0, 11.0, 45)
+    parts = []
+    for _, st in off.groupby("station"):
+        st = st.sort_values("z_m")
+        y = np.interp(zs, st.z_m, st.y_m, left=0.0)
+        parts.append(pd.DataFrame({"x_m": st.x_m.iloc[0] + 87.5, "z_m": zs, "half_breadth_m": y}))
+    hull = hull_from_offsets(pd.concat(parts), 9.5, 175.0)
+    return strip_model(hull, 42.0, rho=1025.0, g=9.81)
+
+
+#: ours / VERES, mean per Hs^2 in a long-crested PM sea Tp 11 s (docs/seakeeping.md section 6)
+_S175_MISS = {(120.0, 10.0): 0.51, (120.0, 15.0): 0.51, (120.0, 20.0): 0.50}
+
+
+def _s175_case(heading_deg: float, speed_kn: float):
+    if (heading_deg, speed_kn) in _S175_MISS:
+        r = _S175_MISS[(heading_deg, speed_kn)]
+        reason = f"S175 {heading_deg} deg {speed_kn} kn: ours / VERES = {r} (no sway/roll energy)"
+        mark = pytest.mark.xfail(strict=True, reason=reason)
+        return pytest.param(heading_deg, speed_kn, marks=mark)
+    return pytest.param(heading_deg, speed_kn)
+
+
+@pytest.mark.parametrize(
+    ("heading_deg", "speed_kn"),
+    [_s175_case(h, v) for h in (180.0, 150.0, 120.0) for v in (10.0, 15.0, 20.0)],
+)
+def test_s175_oblique_vs_veres(reference, s175, heading_deg, speed_kn):
+    """S175 container ship in head and bow-quartering seas against VERES 4.02.3, the strip
+    theory of the route study (benchmark computed by VERES with Gerritsma-Beukelman plus its
+    short-wave term; the regular-wave QTFs and the hull sections are those of the ShipX run
+    stored in cybergalactic/MSS, tests/data/PROVENANCE.md). Mean added resistance per Hs^2 in
+    a long-crested PM sea, Tp 11 s (peak lambda/L 1.08), ours (pressure integration +
+    Faltinsen reflection) within 25 % of VERES. Measured here: 1.01 / 1.03 / 0.98 (180 deg),
+    0.78 / 0.82 / 0.81 (150 deg) at 10 / 15 / 20 kn; at 120 deg 0.51 / 0.51 / 0.50 (strict
+    xfail: VERES' motions include roll (RAO 0.2-0.7 deg/deg there) and its GB the sway/roll
+    radiated energy; our heave-pitch model has neither). Abaft the beam VERES' GB values turn
+    negative and grow as omega_e -> 0 (-16 rho g B^2/L at 20 kn following), so they are no
+    benchmark there (docs/seakeeping.md)."""
+    import pandas as pd
+
+    m = s175
+    val = reference / "hydro/validation"
+    ref = pd.read_csv(val / "s175_veres_gb_added_resistance.csv", comment="#")
+    r = ref[(ref.speed_kn == speed_kn) & (ref.heading_veres_deg == 180.0 - heading_deg)]
+    r = r.sort_values("omega_rad_s")
+    norm = 1025.0 * 9.81 * 25.4**2 / 175.0
+    omega = np.linspace(0.2, 2.0, 400)
+    u, beta = speed_kn * KNOT, np.deg2rad(heading_deg)
+    sol = solve_motions(m, u, beta, omega)
+    ours = pressure_integration(m, sol) + faltinsen_reflection(
+        m.hull, u, beta, omega, rho=1025.0, g=9.81
+    )
+    veres = np.interp(omega, r.omega_rad_s, r.raw) * norm
+    ratio = _irregular(ours, omega, 11.0) / _irregular(veres, omega, 11.0)
+    assert abs(ratio - 1.0) < 0.25

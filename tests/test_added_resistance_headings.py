@@ -207,26 +207,64 @@ def _irregular(q: np.ndarray, omega: np.ndarray, tp: float = 9.1) -> float:
     return float(2 * np.trapezoid(q * _pm(omega, tp), omega))
 
 
-def _gb_miss(speed_kn: float, ratio: float):
-    reason = f"pressure integration / GB = {ratio} in head seas, PM Tp 9.1 s (see docs)"
-    return pytest.param(speed_kn, marks=pytest.mark.xfail(strict=True, reason=reason))
-
-
-@pytest.mark.parametrize("speed_kn", [_gb_miss(6.0, 0.75), _gb_miss(9.0, 0.89), 12.0, 15.0, 18.0])
+@pytest.mark.parametrize("speed_kn", [12.0, 15.0, 18.0])
 def test_head_seas_vs_gerritsma_beukelman(model, speed_kn):
-    """Head seas, bare hull, long-crested PM sea Tp 9.1 s: the new motion part (Boese pressure
-    integration) within 10 % of the former Gerritsma-Beukelman motion part on the same motions.
-    Both are strip-theory approximations of one mean force and differ by construction (Boese
-    keeps only the waterline band and the tilt, GB only the radiated energy); measured here
-    PI / GB = 0.75 / 0.89 / 0.94 / 0.94 / 0.91 at 6 / 9 / 12 / 15 / 18 kn (peaks 0.98 / 1.21 /
-    1.19 / 1.11 / 1.03). At 6-9 kn the PI peak sits at shorter waves (omega 0.80 vs 1.02 rad/s
-    at 6 kn), outside the Tp 9.1 s spectrum's bulk: the expected difference, not met."""
+    """Head seas, bare hull, long-crested PM sea Tp 9.1 s, 12-18 kn (Fn 0.20-0.30): the new
+    motion part (Boese pressure integration) within 10 % of the former Gerritsma-Beukelman motion
+    part on the same motions, where the two should agree (near resonance both are dominated by
+    the resonant heave and pitch). Measured here PI / GB = 0.94 / 0.94 / 0.91 (peaks 1.19 /
+    1.11 / 1.03). Below 12 kn they are not expected to agree: see the two tests below."""
     omega = np.geomspace(0.2, 2.5, 200)
     sol = solve_motions(model, speed_kn * KNOT, np.pi, omega)
     ratio = _irregular(pressure_integration(model, sol), omega) / _irregular(
         gerritsma_beukelman(model, sol), omega
     )
     assert abs(ratio - 1.0) < 0.10
+
+
+def _gb_without_speed_damping(model, sol) -> np.ndarray:
+    """GB with ``b33`` in place of ``b33 - U da33/dx`` (same motions, same 1/omega_e floor)."""
+    wt = model.weights[:, None]
+    k = sol.omega_rad_s**2 / model.g
+    we = np.maximum(np.abs(sol.omega_e_rad_s), 0.02 * np.sqrt(model.g / model.hull.lwl_m))
+    energy = np.sum(wt * sol.b33 * np.abs(sol.v_rel) ** 2, axis=0)
+    return k / (2.0 * we) * energy
+
+
+def test_head_seas_9kn_difference_is_gb_speed_damping(model):
+    """9 kn head seas (Fn 0.15), PM Tp 9.1 s: PI / GB = 0.89, outside 10 %. The expected
+    difference is GB's speed-dependent damping term ``-U da33/dx`` (Gerritsma & Beukelman's
+    ``b* = b - U da/dx``, which has no counterpart in the waterline pressure integral): without
+    it GB falls by 0.99 kN/m^2 per Hs^2 and PI / GB = 0.98. Asserted: the full GB ratio is
+    below 0.92 and the ratio without the speed term within 5 % of 1."""
+    omega = np.geomspace(0.2, 2.5, 200)
+    sol = solve_motions(model, 9.0 * KNOT, np.pi, omega)
+    pi = _irregular(pressure_integration(model, sol), omega)
+    assert pi / _irregular(gerritsma_beukelman(model, sol), omega) < 0.92
+    assert abs(pi / _irregular(_gb_without_speed_damping(model, sol), omega) - 1.0) < 0.05
+
+
+@pytest.mark.parametrize("speed_kn", [0.0, 3.0, 6.0])
+def test_low_speed_head_seas_pi_below_gb_near_measured(ship, model, speed_kn):
+    """0-6 kn head seas (Fn <= 0.10), bare hull, PM Tp 9.1 s. Expected difference: GB's energy
+    integral weights the wave-orbital part of the relative velocity, so a *restrained* ship
+    already gets 14.2 / 11.2 / 8.9 kN/m^2 per Hs^2 from GB at 0 / 3 / 6 kn and GB grows as the
+    speed falls, while the pressure integration of a restrained ship is exactly 0 (test above)
+    and falls with the speed. Measured PI / GB = 0.24 / 0.53 / 0.75. The independent check is
+    Liu & Papanikolaou (2020), a regression of measured added resistance: L&P / (PI + reflection)
+    = 0.87 / 0.96 / 1.08, L&P / (GB + reflection) = 0.23 / 0.53 / 0.83. Asserted: PI / GB < 0.85
+    and L&P within 15 % of PI + reflection."""
+    omega = np.geomspace(0.2, 2.5, 200)
+    u = speed_kn * KNOT
+    sol = solve_motions(model, u, np.pi, omega)
+    pi = pressure_integration(model, sol)
+    gb = gerritsma_beukelman(model, sol)
+    refl = faltinsen_reflection(model.hull, u, np.pi, omega)
+    h = ship.hull
+    cb = h.displacement_m3 / (h.lpp_m * h.beam_m * h.draught_m)
+    lp = liu_papanikolaou(h.lpp_m, h.beam_m, h.draught_m, cb, u, np.pi, omega)
+    assert _irregular(pi, omega) / _irregular(gb, omega) < 0.85
+    assert abs(_irregular(lp, omega) / _irregular(pi + refl, omega) - 1.0) < 0.15
 
 
 #: Liu & Papanikolaou (2020) / ours, long-crested PM Tp 9.1 s, bare hull, 12 kn (docs table)

@@ -194,6 +194,54 @@ def test_no_singularity_at_zero_encounter_frequency(ship, model, speed_kn):
         assert np.abs(q).max() < head
 
 
+@pytest.mark.parametrize(("speed_kn", "bound"), [(12.0, 0.005), (18.0, 0.07)])
+def test_zero_encounter_band_changes_following_sea_mean_little(ship, speed_kn, bound):
+    """The jump of the strip-theory motions at omega_e = 0 (docs/seakeeping.md section 5: the
+    STF speed terms ``U^2 B33 / omega_e^2`` in B55 and ``-U / (i omega_e) sum h`` in the pitch
+    excitation keep a finite, sign-odd limit) is confined to the band ``|omega_e| < U / L``
+    (strip theory's forward-speed terms assume ``omega_e L / U >> 1``). Replacing the QTF in that
+    band by a straight line across it changes the long-crested following-sea mean (PM, Tp 6 and
+    9.1 s, bare hull and with foils) by at most 0.24 % at 12 kn and 5.7 % at 18 kn (bare hull,
+    Tp 6 s; with foils <= 0.8 %); asserted: below 0.5 % and 7 %."""
+    u = speed_kn * KNOT
+    omega = np.linspace(0.2, 2.5, 1151)
+    band = np.abs(omega - omega**2 * u / G) < u / ship.hull.lpp_m
+    assert band.sum() > 10
+    for foils in (False, True):
+        q = added_resistance_qtf(ship, [u], [0.0], omega, foils)[0, 0]
+        qb = q.copy()
+        qb[band] = np.interp(omega[band], omega[~band], q[~band])
+        for tp in (6.0, 9.1):
+            r, rb = _irregular(q, omega, tp), _irregular(qb, omega, tp)
+            assert abs(r - rb) < bound * abs(rb)
+
+
+def test_zero_wave_amplitude_and_quadratic(ship, model):
+    """The mean added resistance of a set of wave components (the time-domain route,
+    ``simulate.added_resistance_from_record``, with the strip theory's own RAOs) is zero for
+    zero amplitudes and scales with the amplitude squared (x2 -> x4), at head, beam and
+    following seas, with foils: a mean second-order force."""
+    from wavefoil_routes.seakeeping.simulate import added_resistance_from_record
+    from wavefoil_routes.seastate.realisation import WaveComponents
+
+    omega = np.linspace(0.4, 1.6, 13)[None]
+    u = 12 * KNOT
+    for beta in (np.pi, 0.5 * np.pi, 0.0):
+        sol = solve_motions(model, u, beta, omega[0], with_foils=True)
+        r = []
+        for a in (0.0, 1.0, 2.0):
+            comps = WaveComponents(
+                omega=omega,
+                amplitude=np.full(omega.shape, a),
+                phase=np.zeros(omega.shape),
+                dtheta=np.zeros(omega.shape),
+            )
+            r.append(added_resistance_from_record(model, comps, beta, u, sol.heave, sol.pitch))
+        assert r[0] == 0.0
+        assert abs(r[1]) > 0
+        assert r[2] == pytest.approx(4.0 * r[1], rel=1e-12)
+
+
 def test_gerritsma_beukelman_refuses_abaft_beam(model):
     """The radiated-energy prefactor -k cos(beta) / (2 omega_e) is not valid from abaft the
     beam: a clear error, not a number."""

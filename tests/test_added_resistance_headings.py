@@ -438,7 +438,7 @@ _S175_MISS = {(120.0, 10.0): 0.51, (120.0, 15.0): 0.51, (120.0, 20.0): 0.50}
 def _s175_case(heading_deg: float, speed_kn: float):
     if (heading_deg, speed_kn) in _S175_MISS:
         r = _S175_MISS[(heading_deg, speed_kn)]
-        reason = f"S175 {heading_deg} deg {speed_kn} kn: ours / VERES = {r} (no sway/roll energy)"
+        reason = f"S175 {heading_deg} deg {speed_kn} kn: ours / VERES = {r} (motions: roll, heave)"
         mark = pytest.mark.xfail(strict=True, reason=reason)
         return pytest.param(heading_deg, speed_kn, marks=mark)
     return pytest.param(heading_deg, speed_kn)
@@ -456,8 +456,9 @@ def test_s175_oblique_vs_veres(reference, s175, heading_deg, speed_kn):
     a long-crested PM sea, Tp 11 s (peak lambda/L 1.08), ours (pressure integration +
     Faltinsen reflection) within 25 % of VERES. Measured here: 1.01 / 1.03 / 0.98 (180 deg),
     0.78 / 0.82 / 0.81 (150 deg) at 10 / 15 / 20 kn; at 120 deg 0.51 / 0.51 / 0.50 (strict
-    xfail: VERES' motions include roll (RAO 0.2-0.7 deg/deg there) and its GB the sway/roll
-    radiated energy; our heave-pitch model has neither). Abaft the beam VERES' GB values turn
+    xfail: VERES' heave resonance is 1.23-1.37 x ours there and it rolls (2-3.4 x the wave
+    slope), its GB including the sway/roll radiated energy; our heave-pitch model has no roll;
+    with GB on our motions the ratio is still 0.54-0.63). Abaft the beam VERES' GB values turn
     negative and grow as omega_e -> 0 (-16 rho g B^2/L at 20 kn following), so they are no
     benchmark there (docs/seakeeping.md)."""
     import pandas as pd

@@ -11,7 +11,10 @@ Run from the repository root: ``.venv/bin/python docs/figures/seakeeping_make_fi
   Tp = 9.1 s, Hs 2.5/3.5/4.5 m, with and without foils (Fig. 8);
 * ``seakeeping_qtf_heading.png`` - QTF at lambda = L_pp and the long-crested mean added
   resistance per Hs^2 (PM, Tp 9.1 s) against heading 0-180 deg at 6/12/18 kn, with and without
-  foils, with Liu & Papanikolaou (2020) head to beam for the bare hull.
+  foils, with Liu & Papanikolaou (2020) head to beam for the bare hull;
+* ``seakeeping_s175_veres.png`` - S175 container ship at 15 kn, QTF against lambda/L at six
+  headings: ours (pressure integration + reflection; GB + reflection head to beam) against the
+  VERES 4.02.3 run carried in tests/data/hydro/validation (``python ... s175`` makes only this).
 """
 
 from __future__ import annotations
@@ -26,7 +29,10 @@ from wavefoil_routes.config import load_ship
 from wavefoil_routes.constants import KNOT, G
 from wavefoil_routes.seakeeping.added_resistance import (
     added_resistance_qtf,
+    faltinsen_reflection,
+    gerritsma_beukelman,
     liu_papanikolaou,
+    pressure_integration,
     stawave2,
 )
 from wavefoil_routes.seakeeping.results import plot_fig7
@@ -113,7 +119,7 @@ def _qtf_heading(ship, out: Path) -> None:
     beta = np.deg2rad(heads)
     omega = np.geomspace(0.2, 2.5, 200)
     w_l = np.sqrt(2 * np.pi * G / h.lpp_m)  # lambda = Lpp
-    s = _pm(omega, 1.0, 9.1)
+    s = pierson_moskowitz(omega, 1.0, 9.1)
     fig, ax = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
     for kn, c in ((6, "C0"), (12, "C1"), (18, "C3")):
         u = kn * KNOT
@@ -138,6 +144,44 @@ def _qtf_heading(ship, out: Path) -> None:
         a_.set_xticks(np.arange(0, 181, 30))
         a_.legend(fontsize=6)
     fig.savefig(out / "seakeeping_qtf_heading.png", dpi=110)
+    plt.close(fig)
+
+
+def _s175(data: Path, out: Path) -> None:
+    """S175 vs VERES (data: tests/data/hydro/validation)."""
+    import matplotlib.pyplot as plt
+
+    off = pd.read_csv(data / "s175_shipx_offsets.csv", comment="#")
+    ref = pd.read_csv(data / "s175_veres_gb_added_resistance.csv", comment="#")
+    zs = np.linspace(0.0, 11.0, 45)
+    parts = []
+    for _, st in off.groupby("station"):
+        st = st.sort_values("z_m")
+        y = np.interp(zs, st.z_m, st.y_m, left=0.0)
+        parts.append(pd.DataFrame({"x_m": st.x_m.iloc[0] + 87.5, "z_m": zs, "half_breadth_m": y}))
+    m = strip_model(hull_from_offsets(pd.concat(parts), 9.5, 175.0), 42.0, rho=1025.0, g=9.81)
+    length, norm = 175.0, 1025.0 * 9.81 * 25.4**2 / 175.0
+    omega = np.linspace(0.3, 2.0, 300)
+    lam = 2 * np.pi * 9.81 / omega**2 / length
+    u = 15.0 * KNOT
+    fig, axes = plt.subplots(2, 3, figsize=(11, 6.5), constrained_layout=True)
+    for ax, h in zip(axes.flat, (180, 150, 120, 90, 60, 0), strict=True):
+        beta = np.deg2rad(h)
+        sol = solve_motions(m, u, beta, omega)
+        refl = faltinsen_reflection(m.hull, u, beta, omega, rho=1025.0, g=9.81)
+        ax.plot(lam, (pressure_integration(m, sol) + refl) / norm, "C0-", label="ours: PI + refl.")
+        if h >= 90:
+            gb = gerritsma_beukelman(m, sol) + refl
+            ax.plot(lam, gb / norm, "C2--", label="ours: GB + refl.")
+        r = ref[(ref.speed_kn == 15) & (ref.heading_veres_deg == 180 - h)]
+        lam_r = 2 * np.pi * 9.81 / r.omega_rad_s**2 / length
+        ax.plot(lam_r, r.raw, "ko", ms=3, label="VERES 4.02.3 (GB)")
+        ax.set(xlim=(0, 3), title=f"{h} deg (180 head), 15 kn", xlabel="lambda / Lpp")
+        ax.set_ylabel("R_aw / (rho g zeta^2 B^2 / L)")
+        ax.grid(alpha=0.3)
+        ax.axhline(0, color="k", lw=0.5)
+    axes.flat[0].legend(fontsize=7)
+    fig.savefig(out / "seakeeping_s175_veres.png", dpi=110)
     plt.close(fig)
 
 
@@ -204,10 +248,17 @@ def make_figures(out: Path | str, ship_file: Path | str, shared: Path | str | No
     fig.savefig(out / "seakeeping_fig8.png", dpi=110)
     plt.close(fig)
     _qtf_heading(ship, out)
+    _s175(Path(__file__).resolve().parents[2] / "tests" / "data" / "hydro" / "validation", out)
 
 
 if __name__ == "__main__":  # pragma: no cover
     root = Path(__file__).resolve().parents[2]  # docs/figures -> repository root
+    if len(sys.argv) > 1 and sys.argv[1] == "s175":
+        import matplotlib
+
+        matplotlib.use("Agg")
+        _s175(root / "tests" / "data" / "hydro" / "validation", root / "docs" / "figures")
+        sys.exit(0)
     make_figures(
         sys.argv[1] if len(sys.argv) > 1 else root / "docs" / "figures",
         root / "configs" / "ship" / "general_cargo.yaml",

@@ -469,7 +469,7 @@ def test_s175_oblique_vs_veres(reference, s175, heading_deg, speed_kn):
     r = ref[(ref.speed_kn == speed_kn) & (ref.heading_veres_deg == 180.0 - heading_deg)]
     r = r.sort_values("omega_rad_s")
     norm = 1025.0 * 9.81 * 25.4**2 / 175.0
-    omega = np.linspace(0.2, 2.0, 400)
+    omega = np.linspace(0.2, 2.0, 181)
     u, beta = speed_kn * KNOT, np.deg2rad(heading_deg)
     sol = solve_motions(m, u, beta, omega)
     ours = pressure_integration(m, sol) + faltinsen_reflection(

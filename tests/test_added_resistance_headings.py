@@ -194,6 +194,54 @@ def test_no_singularity_at_zero_encounter_frequency(ship, model, speed_kn):
         assert np.abs(q).max() < head
 
 
+@pytest.mark.parametrize(("speed_kn", "bound"), [(12.0, 0.005), (18.0, 0.07)])
+def test_zero_encounter_band_changes_following_sea_mean_little(ship, speed_kn, bound):
+    """The jump of the strip-theory motions at omega_e = 0 (docs/seakeeping.md section 5: the
+    STF speed terms ``U^2 B33 / omega_e^2`` in B55 and ``-U / (i omega_e) sum h`` in the pitch
+    excitation keep a finite, sign-odd limit) is confined to the band ``|omega_e| < U / L``
+    (strip theory's forward-speed terms assume ``omega_e L / U >> 1``). Replacing the QTF in that
+    band by a straight line across it changes the long-crested following-sea mean (PM, Tp 6 and
+    9.1 s, bare hull and with foils) by at most 0.24 % at 12 kn and 5.7 % at 18 kn (bare hull,
+    Tp 6 s; with foils <= 0.8 %); asserted: below 0.5 % and 7 %."""
+    u = speed_kn * KNOT
+    omega = np.linspace(0.2, 2.5, 1151)
+    band = np.abs(omega - omega**2 * u / G) < u / ship.hull.lpp_m
+    assert band.sum() > 10
+    for foils in (False, True):
+        q = added_resistance_qtf(ship, [u], [0.0], omega, foils)[0, 0]
+        qb = q.copy()
+        qb[band] = np.interp(omega[band], omega[~band], q[~band])
+        for tp in (6.0, 9.1):
+            r, rb = _irregular(q, omega, tp), _irregular(qb, omega, tp)
+            assert abs(r - rb) < bound * abs(rb)
+
+
+def test_zero_wave_amplitude_and_quadratic(ship, model):
+    """The mean added resistance of a set of wave components (the time-domain route,
+    ``simulate.added_resistance_from_record``, with the strip theory's own RAOs) is zero for
+    zero amplitudes and scales with the amplitude squared (x2 -> x4), at head, beam and
+    following seas, with foils: a mean second-order force."""
+    from wavefoil_routes.seakeeping.simulate import added_resistance_from_record
+    from wavefoil_routes.seastate.realisation import WaveComponents
+
+    omega = np.linspace(0.4, 1.6, 13)[None]
+    u = 12 * KNOT
+    for beta in (np.pi, 0.5 * np.pi, 0.0):
+        sol = solve_motions(model, u, beta, omega[0], with_foils=True)
+        r = []
+        for a in (0.0, 1.0, 2.0):
+            comps = WaveComponents(
+                omega=omega,
+                amplitude=np.full(omega.shape, a),
+                phase=np.zeros(omega.shape),
+                dtheta=np.zeros(omega.shape),
+            )
+            r.append(added_resistance_from_record(model, comps, beta, u, sol.heave, sol.pitch))
+        assert r[0] == 0.0
+        assert abs(r[1]) > 0
+        assert r[2] == pytest.approx(4.0 * r[1], rel=1e-12)
+
+
 def test_gerritsma_beukelman_refuses_abaft_beam(model):
     """The radiated-energy prefactor -k cos(beta) / (2 omega_e) is not valid from abaft the
     beam: a clear error, not a number."""
@@ -207,26 +255,64 @@ def _irregular(q: np.ndarray, omega: np.ndarray, tp: float = 9.1) -> float:
     return float(2 * np.trapezoid(q * _pm(omega, tp), omega))
 
 
-def _gb_miss(speed_kn: float, ratio: float):
-    reason = f"pressure integration / GB = {ratio} in head seas, PM Tp 9.1 s (see docs)"
-    return pytest.param(speed_kn, marks=pytest.mark.xfail(strict=True, reason=reason))
-
-
-@pytest.mark.parametrize("speed_kn", [_gb_miss(6.0, 0.75), _gb_miss(9.0, 0.89), 12.0, 15.0, 18.0])
+@pytest.mark.parametrize("speed_kn", [12.0, 15.0, 18.0])
 def test_head_seas_vs_gerritsma_beukelman(model, speed_kn):
-    """Head seas, bare hull, long-crested PM sea Tp 9.1 s: the new motion part (Boese pressure
-    integration) within 10 % of the former Gerritsma-Beukelman motion part on the same motions.
-    Both are strip-theory approximations of one mean force and differ by construction (Boese
-    keeps only the waterline band and the tilt, GB only the radiated energy); measured here
-    PI / GB = 0.75 / 0.89 / 0.94 / 0.94 / 0.91 at 6 / 9 / 12 / 15 / 18 kn (peaks 0.98 / 1.21 /
-    1.19 / 1.11 / 1.03). At 6-9 kn the PI peak sits at shorter waves (omega 0.80 vs 1.02 rad/s
-    at 6 kn), outside the Tp 9.1 s spectrum's bulk: the expected difference, not met."""
+    """Head seas, bare hull, long-crested PM sea Tp 9.1 s, 12-18 kn (Fn 0.20-0.30): the new
+    motion part (Boese pressure integration) within 10 % of the former Gerritsma-Beukelman motion
+    part on the same motions, where the two should agree (near resonance both are dominated by
+    the resonant heave and pitch). Measured here PI / GB = 0.94 / 0.94 / 0.91 (peaks 1.19 /
+    1.11 / 1.03). Below 12 kn they are not expected to agree: see the two tests below."""
     omega = np.geomspace(0.2, 2.5, 200)
     sol = solve_motions(model, speed_kn * KNOT, np.pi, omega)
     ratio = _irregular(pressure_integration(model, sol), omega) / _irregular(
         gerritsma_beukelman(model, sol), omega
     )
     assert abs(ratio - 1.0) < 0.10
+
+
+def _gb_without_speed_damping(model, sol) -> np.ndarray:
+    """GB with ``b33`` in place of ``b33 - U da33/dx`` (same motions, same 1/omega_e floor)."""
+    wt = model.weights[:, None]
+    k = sol.omega_rad_s**2 / model.g
+    we = np.maximum(np.abs(sol.omega_e_rad_s), 0.02 * np.sqrt(model.g / model.hull.lwl_m))
+    energy = np.sum(wt * sol.b33 * np.abs(sol.v_rel) ** 2, axis=0)
+    return k / (2.0 * we) * energy
+
+
+def test_head_seas_9kn_difference_is_gb_speed_damping(model):
+    """9 kn head seas (Fn 0.15), PM Tp 9.1 s: PI / GB = 0.89, outside 10 %. The expected
+    difference is GB's speed-dependent damping term ``-U da33/dx`` (Gerritsma & Beukelman's
+    ``b* = b - U da/dx``, which has no counterpart in the waterline pressure integral): without
+    it GB falls by 0.99 kN/m^2 per Hs^2 and PI / GB = 0.98. Asserted: the full GB ratio is
+    below 0.92 and the ratio without the speed term within 5 % of 1."""
+    omega = np.geomspace(0.2, 2.5, 200)
+    sol = solve_motions(model, 9.0 * KNOT, np.pi, omega)
+    pi = _irregular(pressure_integration(model, sol), omega)
+    assert pi / _irregular(gerritsma_beukelman(model, sol), omega) < 0.92
+    assert abs(pi / _irregular(_gb_without_speed_damping(model, sol), omega) - 1.0) < 0.05
+
+
+@pytest.mark.parametrize("speed_kn", [0.0, 3.0, 6.0])
+def test_low_speed_head_seas_pi_below_gb_near_measured(ship, model, speed_kn):
+    """0-6 kn head seas (Fn <= 0.10), bare hull, PM Tp 9.1 s. Expected difference: GB's energy
+    integral weights the wave-orbital part of the relative velocity, so a *restrained* ship
+    already gets 14.2 / 11.2 / 8.9 kN/m^2 per Hs^2 from GB at 0 / 3 / 6 kn and GB grows as the
+    speed falls, while the pressure integration of a restrained ship is exactly 0 (test above)
+    and falls with the speed. Measured PI / GB = 0.24 / 0.53 / 0.75. The independent check is
+    Liu & Papanikolaou (2020), a regression of measured added resistance: L&P / (PI + reflection)
+    = 0.87 / 0.96 / 1.08, L&P / (GB + reflection) = 0.23 / 0.53 / 0.83. Asserted: PI / GB < 0.85
+    and L&P within 15 % of PI + reflection."""
+    omega = np.geomspace(0.2, 2.5, 200)
+    u = speed_kn * KNOT
+    sol = solve_motions(model, u, np.pi, omega)
+    pi = pressure_integration(model, sol)
+    gb = gerritsma_beukelman(model, sol)
+    refl = faltinsen_reflection(model.hull, u, np.pi, omega)
+    h = ship.hull
+    cb = h.displacement_m3 / (h.lpp_m * h.beam_m * h.draught_m)
+    lp = liu_papanikolaou(h.lpp_m, h.beam_m, h.draught_m, cb, u, np.pi, omega)
+    assert _irregular(pi, omega) / _irregular(gb, omega) < 0.85
+    assert abs(_irregular(lp, omega) / _irregular(pi + refl, omega) - 1.0) < 0.15
 
 
 #: Liu & Papanikolaou (2020) / ours, long-crested PM Tp 9.1 s, bare hull, 12 kn (docs table)
@@ -325,3 +411,70 @@ def test_wigley_head_sea_peak_vs_journee(reference, hull, fn):
     q = pressure_integration(m, sol) + faltinsen_reflection(m.hull, u, np.pi, omega, rho=1000.0)
     ratio = q.max() / (1000.0 * G * beam**2 / length) / measured
     assert 1 / 1.5 < ratio < 1.5
+
+
+@pytest.fixture(scope="module")
+def s175(reference):
+    """S175 strip model from the VERES run's own sections (tests/data/hydro/validation), each
+    station's half-breadths put on common waterlines 0-11 m (zero below its lowest point), in
+    sea water, r55 = 42.0 m as in that run."""
+    import pandas as pd
+
+    off = pd.read_csv(reference / "hydro/validation/s175_shipx_offsets.csv", comment="#")
+    zs = np.linspace(0.0, 11.0, 45)
+    parts = []
+    for _, st in off.groupby("station"):
+        st = st.sort_values("z_m")
+        y = np.interp(zs, st.z_m, st.y_m, left=0.0)
+        parts.append(pd.DataFrame({"x_m": st.x_m.iloc[0] + 87.5, "z_m": zs, "half_breadth_m": y}))
+    hull = hull_from_offsets(pd.concat(parts), 9.5, 175.0)
+    return strip_model(hull, 42.0, rho=1025.0, g=9.81)
+
+
+#: ours / VERES, mean per Hs^2 in a long-crested PM sea Tp 11 s (docs/seakeeping.md section 6)
+_S175_MISS = {(120.0, 10.0): 0.51, (120.0, 15.0): 0.51, (120.0, 20.0): 0.50}
+
+
+def _s175_case(heading_deg: float, speed_kn: float):
+    if (heading_deg, speed_kn) in _S175_MISS:
+        r = _S175_MISS[(heading_deg, speed_kn)]
+        reason = f"S175 {heading_deg} deg {speed_kn} kn: ours / VERES = {r} (motions: roll, heave)"
+        mark = pytest.mark.xfail(strict=True, reason=reason)
+        return pytest.param(heading_deg, speed_kn, marks=mark)
+    return pytest.param(heading_deg, speed_kn)
+
+
+@pytest.mark.parametrize(
+    ("heading_deg", "speed_kn"),
+    [_s175_case(h, v) for h in (180.0, 150.0, 120.0) for v in (10.0, 15.0, 20.0)],
+)
+def test_s175_oblique_vs_veres(reference, s175, heading_deg, speed_kn):
+    """S175 container ship in head and bow-quartering seas against VERES 4.02.3, the strip
+    theory of the route study (benchmark computed by VERES with Gerritsma-Beukelman plus its
+    short-wave term; the regular-wave QTFs and the hull sections are those of the ShipX run
+    stored in cybergalactic/MSS, tests/data/PROVENANCE.md). Mean added resistance per Hs^2 in
+    a long-crested PM sea, Tp 11 s (peak lambda/L 1.08), ours (pressure integration +
+    Faltinsen reflection) within 25 % of VERES. Measured here: 1.01 / 1.03 / 0.98 (180 deg),
+    0.78 / 0.82 / 0.81 (150 deg) at 10 / 15 / 20 kn; at 120 deg 0.51 / 0.51 / 0.50 (strict
+    xfail: VERES' heave resonance is 1.23-1.37 x ours there and it rolls (2-3.4 x the wave
+    slope), its GB including the sway/roll radiated energy; our heave-pitch model has no roll;
+    with GB on our motions the ratio is still 0.54-0.63). Abaft the beam VERES' GB values turn
+    negative and grow as omega_e -> 0 (-16 rho g B^2/L at 20 kn following), so they are no
+    benchmark there (docs/seakeeping.md)."""
+    import pandas as pd
+
+    m = s175
+    val = reference / "hydro/validation"
+    ref = pd.read_csv(val / "s175_veres_gb_added_resistance.csv", comment="#")
+    r = ref[(ref.speed_kn == speed_kn) & (ref.heading_veres_deg == 180.0 - heading_deg)]
+    r = r.sort_values("omega_rad_s")
+    norm = 1025.0 * 9.81 * 25.4**2 / 175.0
+    omega = np.linspace(0.2, 2.0, 181)
+    u, beta = speed_kn * KNOT, np.deg2rad(heading_deg)
+    sol = solve_motions(m, u, beta, omega)
+    ours = pressure_integration(m, sol) + faltinsen_reflection(
+        m.hull, u, beta, omega, rho=1025.0, g=9.81
+    )
+    veres = np.interp(omega, r.omega_rad_s, r.raw) * norm
+    ratio = _irregular(ours, omega, 11.0) / _irregular(veres, omega, 11.0)
+    assert abs(ratio - 1.0) < 0.25

@@ -1,0 +1,273 @@
+"""The compiled time loop of model 3: hull, foil kinematics and foil forces in one numba loop.
+
+One call advances a batch of independent ships (one per significant wave height of a case, all
+at the same speed, so they share the system matrices) through a chunk of steps. Every step
+does, for every ship of the batch, what :func:`.time_domain.integrate` with a
+:class:`.time_domain.FoilFeedback` does in Python:
+
+1. the sections' inflow from the state at the start of the step and the incident wave (the
+   one-way kinematics of :func:`wavefoil_routes.foil.kinematics.inflow`, same formulas, same
+   order);
+2. the force coefficients: the Leishman-Beddoes step of
+   :mod:`wavefoil_routes.foil.leishman_beddoes` (its compiled ``_block_inputs`` and
+   ``_section_step``, then the finite-span pass ``span_correct`` of
+   :mod:`wavefoil_routes.foil.unsteady_span`, the path of ``leishman_beddoes``), or model 1's
+   tabulated quasi-static coefficients;
+3. the foils' heave force and pitch moment, held over the step;
+4. the classical Runge-Kutta step of the linear hull, written as the matrices it amounts to
+   for a linear system, ``y+ = P y + Q0 u0 + Qh uh + Q1 u1`` (:func:`rk4_matrices`; the
+   same polynomial in ``dt A`` as the four stages, one matrix-vector product instead of four).
+
+The wave inputs are unit-Hs series scaled by each ship's Hs (the realisations share their
+phases across Hs). Statistics are accumulated over the steps at or after ``rec0``; histories
+are written when the history arrays have a row per step.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+from ..foil.leishman_beddoes import _block_inputs, _kernel_constants, _section_step
+from ..foil.unsteady_span import span_correct
+
+__all__ = ["rk4_matrices", "coupled_chunk", "N_SHIP_ACC", "N_SEC_ACC"]
+
+#: Per-ship sums: thrust along the ship's x axis, thrust along the horizontal, dry steps,
+#: record steps, heave, heave^2, pitch, pitch^2.
+N_SHIP_ACC = 8
+#: Per-section sums: wet steps, alpha, alpha^2, max |alpha|.
+N_SEC_ACC = 4
+
+
+def rk4_matrices(a: np.ndarray, b: np.ndarray, dt: float):
+    """``P, Q0, Qh, Q1`` of one classical Runge-Kutta step of ``y' = a y + b u`` with the
+    input ``u0`` at the start, ``uh`` at the half step and ``u1`` at the end:
+    ``y+ = P y + Q0 u0 + Qh uh + Q1 u1`` (exactly the four stages, multiplied out)."""
+    n = a.shape[0]
+    h = dt
+    ha = h * a
+    ha2 = ha @ ha
+    ha3 = ha2 @ ha
+    p = np.eye(n) + ha + ha2 / 2.0 + ha3 / 6.0 + ha3 @ ha / 24.0
+    # stage sums for an input: k1 = B u0, k2 = A h/2 k1 + B uh, k3 = A h/2 k2 + B uh,
+    # k4 = A h k3 + B u1, y+ = h/6 (k1 + 2 k2 + 2 k3 + k4)
+    hb = h * b
+    q0 = (hb + ha @ hb + ha2 @ hb / 2.0 + ha3 @ hb / 4.0) / 6.0
+    qh = (4.0 * hb + 2.0 * ha @ hb + ha2 @ hb / 2.0) / 6.0
+    q1 = hb / 6.0
+    return p, q0, qh, q1
+
+
+#: Largest relative error of the modal step matrices against the dense ones.
+MODAL_TOL = 1e-9
+
+
+def rk4_modal(a: np.ndarray, b: np.ndarray, dt: float):
+    """The Runge-Kutta step of :func:`rk4_matrices` in the eigenvector coordinates of ``a``,
+    ``z = V^-1 y``: ``z+ = p(dt lambda) z + M0 u0 + Mh uh + M1 u1`` with ``p`` RK4's
+    stability polynomial (diagonal: O(n) per step instead of O(n^2)); the first four states
+    ``y[:4] = Re(V[:4] z)``.
+
+    Returns ``(lam_p, m0, mh, m1, vout, vinv)``, or None when the eigenvectors are too
+    ill-conditioned to reproduce the dense step to :data:`MODAL_TOL`.
+    """
+    lam, v = np.linalg.eig(a)
+    vinv = np.linalg.inv(v)
+    x = dt * lam
+    lam_p = 1.0 + x + x**2 / 2.0 + x**3 / 6.0 + x**4 / 24.0
+    vb = vinv @ b
+    m0 = (dt * (1.0 + x + x**2 / 2.0 + x**3 / 4.0) / 6.0)[:, None] * vb
+    mh = (dt * (4.0 + 2.0 * x + x**2 / 2.0) / 6.0)[:, None] * vb
+    m1 = (dt / 6.0) * vb
+    p, q0, qh, q1 = rk4_matrices(a, b, dt)
+    err_p = np.abs((v * lam_p) @ vinv - p).max() / np.abs(p).max()
+    err_q = max(np.abs((v @ m - q).real).max() / np.abs(q).max()
+                for m, q in ((m0, q0), (mh, qh), (m1, q1)))  # fmt: skip
+    if max(err_p, err_q) > MODAL_TOL:
+        return None
+    return (np.ascontiguousarray(lam_p), np.ascontiguousarray(m0), np.ascontiguousarray(mh),
+            np.ascontiguousarray(m1), np.ascontiguousarray(v[:4]), vinv)  # fmt: skip
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def coupled_chunk(
+    n_steps, step0, rec0, lam_p, m0, mh, m1, vout, fhalf, ramp, wave, hs, z,
+    speed, theta_f, rho, emerg, xs, zs, ny, nz, chord, area, weight,
+    model, qs_cn, qs_cc, par, dt, dyn, stat, st, do_span, kh, inv_pia, sec2d, amax, umin,
+    bl1, bl2, h_grid, span_prev, ship_acc, sec_acc, motion, hist_alpha, hist_uin, hist_wet,
+    hist_thrust,
+):  # fmt: skip
+    """Advance the batch ``n_steps`` steps (module docstring).
+
+    ``lam_p, m0, mh, m1, vout`` the modal step of :func:`rk4_modal`, ``fhalf``
+    ``(2 n_steps + 1, 2)`` the unit-Hs hull wave force at the half steps of the chunk and
+    ``ramp`` its factor there, ``z`` ``(n_hs, n)`` the modal states, updated; ``wave``
+    ``(n_steps, 4 ns + 3)`` unit-Hs section series at the steps
+    (:func:`~wavefoil_routes.foil.kinematics.unit_coefficients` with zero RAOs); ``model``
+    0 L-B, 1 quasi-static. ``motion``
+    ``(n_record, n_hs, 2)`` heave and pitch from the record's first step; ``hist_*`` with
+    ``n_record`` rows (or one row: not written).
+    """
+    nh = hs.size
+    ns = xs.size
+    nb = nh * ns
+    n_states = z.shape[1]
+    y = np.empty((nh, 4))
+    gin = m0 + mh + m1
+    wmod = np.empty(n_states, dtype=np.complex128)
+    cps = np.empty(nh)
+    sps = np.empty(nh)
+    ct = np.cos(theta_f)
+    stf = np.sin(theta_f)
+    kc = _kernel_constants(par, dt)
+    ub0 = np.uint64(0)
+    nj = np.uint64(nb)
+    ang = np.empty((8, nb))
+    alpha = np.empty((1, nb))
+    uin = np.empty((1, nb))
+    qrate = np.empty((1, nb))
+    wet = np.empty((1, nb), dtype=np.bool_)
+    cn2 = np.empty((1, nb))
+    cc2 = np.empty((1, nb))
+    cn3 = np.empty((1, nb))
+    cc3 = np.empty((1, nb))
+    cl3 = np.empty((1, nb))
+    cd3 = np.empty((1, nb))
+    dummy = np.zeros((6, 1))
+    u_fb = np.zeros((nh, 2))
+    nqs = qs_cn.size
+    qs_h = 2.0 * np.pi / (nqs - 1) if nqs > 1 else 1.0
+    write_hist = hist_alpha.shape[0] > 1
+    for n in range(n_steps):
+        i = step0 + n
+        for ih in range(nh):
+            for r in range(4):
+                acc = 0.0
+                for k in range(n_states):
+                    acc += (vout[r, k] * z[ih, k]).real
+                y[ih, r] = acc
+        # 1. inflow of every section from the state at the start of the step
+        for ih in range(nh):
+            h = hs[ih]
+            e3 = y[ih, 0]
+            e5 = y[ih, 1]
+            v3 = y[ih, 2]
+            v5 = y[ih, 3]
+            phi = theta_f - e5
+            cp = np.cos(phi)
+            sp = np.sin(phi)
+            cps[ih] = cp
+            sps[ih] = sp
+            for s in range(ns):
+                b = ih * ns + s
+                vx = -speed + (h * wave[n, 4 * s] - zs[s] * v5)
+                vy = h * wave[n, 4 * s + 1]
+                vz = h * wave[n, 4 * s + 2] - (v3 - xs[s] * v5)
+                sub = h * wave[n, 4 * s + 3] - (e3 - xs[s] * e5)
+                vc = -(vx * cp + vz * sp)
+                vn = -vx * sp * nz[s] + vy * ny[s] + vz * cp * nz[s]
+                alpha[0, b] = np.arctan2(vn, vc)
+                uin[0, b] = np.sqrt(vc * vc + vn * vn)
+                qrate[0, b] = -v5
+                wet[0, b] = (sub - zs[s]) > emerg
+        # 2. force coefficients
+        if model == 0:
+            _block_inputs(0, ub0, nj, alpha, uin, sec2d, kc, ang)
+            for j in range(nj):
+                _, c_n, c_c, _, _ = _section_step(
+                    0, ub0 + j, j, ang, uin, qrate, 1, wet, 1, sec2d, kc, dyn, stat, st
+                )
+                cn2[0, j] = c_n
+                cc2[0, j] = c_c
+            if do_span:
+                span_correct(
+                    cn2, cc2, alpha, uin, qrate, True, wet, True, dt, chord, kh, inv_pia,
+                    amax, umin, bl1, bl2, stat, h_grid, span_prev[0], span_prev[1],
+                    span_prev[2], 0, cn3, cc3, cl3, cd3, dummy,
+                )  # fmt: skip
+            else:
+                for j in range(nb):
+                    cn3[0, j] = cn2[0, j]
+                    cc3[0, j] = cc2[0, j]
+        else:
+            for j in range(nb):
+                if wet[0, j]:
+                    x = (alpha[0, j] + np.pi) / qs_h
+                    k = min(max(int(x), 0), nqs - 2)
+                    f = x - k
+                    cn3[0, j] = qs_cn[k] + f * (qs_cn[k + 1] - qs_cn[k])
+                    cc3[0, j] = qs_cc[k] + f * (qs_cc[k + 1] - qs_cc[k])
+                else:
+                    cn3[0, j] = 0.0
+                    cc3[0, j] = 0.0
+        # 3. forces, statistics
+        rec = i - rec0
+        for ih in range(nh):
+            cp = cps[ih]
+            sp = sps[ih]
+            f3 = 0.0
+            f5 = 0.0
+            t_ship = 0.0
+            t_hor = 0.0
+            any_dry = False
+            for s in range(ns):
+                b = ih * ns + s
+                if wet[0, b]:
+                    dq = 0.5 * rho * uin[0, b] * uin[0, b] * area[s]
+                else:
+                    dq = 0.0
+                    any_dry = True
+                fn = dq * cn3[0, b]
+                fc = dq * cc3[0, b]
+                fz = fn * cp * nz[s] + fc * sp
+                fx = -fn * sp * nz[s] + fc * cp
+                w = weight[s]
+                f3 += w * fz
+                f5 += w * (zs[s] * fx - xs[s] * fz)
+                t_hor += w * fx
+                t_ship += w * (fc * ct - fn * nz[s] * stf)
+                if rec >= 0 and wet[0, b]:
+                    a = alpha[0, b]
+                    sec_acc[b, 0] += 1.0
+                    sec_acc[b, 1] += a
+                    sec_acc[b, 2] += a * a
+                    if abs(a) > sec_acc[b, 3]:
+                        sec_acc[b, 3] = abs(a)
+            u_fb[ih, 0] = f3
+            u_fb[ih, 1] = f5
+            if rec >= 0:
+                ship_acc[ih, 0] += t_ship
+                ship_acc[ih, 1] += t_hor
+                ship_acc[ih, 2] += 1.0 if any_dry else 0.0
+                ship_acc[ih, 3] += 1.0
+                ship_acc[ih, 4] += y[ih, 0]
+                ship_acc[ih, 5] += y[ih, 0] * y[ih, 0]
+                ship_acc[ih, 6] += y[ih, 1]
+                ship_acc[ih, 7] += y[ih, 1] * y[ih, 1]
+                motion[rec, ih, 0] = y[ih, 0]
+                motion[rec, ih, 1] = y[ih, 1]
+                if write_hist and ih == 0:
+                    hist_thrust[rec] = t_hor
+                    for s in range(ns):
+                        hist_alpha[rec, s] = alpha[0, s]
+                        hist_uin[rec, s] = uin[0, s]
+                        hist_wet[rec, s] = wet[0, s]
+        # 4. Runge-Kutta step of every ship (modal), the foil force held over the step
+        g0a = ramp[2 * n] * fhalf[2 * n, 0]
+        g0b = ramp[2 * n] * fhalf[2 * n, 1]
+        gha = ramp[2 * n + 1] * fhalf[2 * n + 1, 0]
+        ghb = ramp[2 * n + 1] * fhalf[2 * n + 1, 1]
+        g1a = ramp[2 * n + 2] * fhalf[2 * n + 2, 0]
+        g1b = ramp[2 * n + 2] * fhalf[2 * n + 2, 1]
+        for k in range(n_states):
+            wmod[k] = (
+                m0[k, 0] * g0a + m0[k, 1] * g0b + mh[k, 0] * gha + mh[k, 1] * ghb
+                + m1[k, 0] * g1a + m1[k, 1] * g1b
+            )  # fmt: skip
+        for ih in range(nh):
+            h = hs[ih]
+            f3 = u_fb[ih, 0]
+            f5 = u_fb[ih, 1]
+            for k in range(n_states):
+                z[ih, k] = lam_p[k] * z[ih, k] + h * wmod[k] + gin[k, 0] * f3 + gin[k, 1] * f5

@@ -11,8 +11,8 @@ import xarray as xr
 
 from wavefoil_routes.cli import main
 
-COLUMNS = ["heave_std_m", "pitch_std_deg", "mean_thrust_kn", "alpha_mean_deg", "alpha_std_deg",
-           "alpha_max_deg", "emergence_fraction"]  # fmt: skip
+COLUMNS = ["heave_std_m", "pitch_std_deg", "mean_thrust_kn", "mean_thrust_horizontal_kn",
+           "alpha_mean_deg", "alpha_std_deg", "alpha_max_deg", "emergence_fraction"]  # fmt: skip
 
 
 @pytest.fixture(scope="module")

@@ -12,6 +12,7 @@ import io
 import numpy as np
 import pandas as pd
 import pytest
+import xarray as xr
 import yaml
 
 from wavefoil_routes.cli import main
@@ -59,7 +60,8 @@ def test_show_csv_has_the_promised_columns_and_eq1_power(built, capsys, tmp_path
     assert rc == 0
     df = pd.read_csv(io.StringIO(capsys.readouterr().out))
     assert list(df.columns) == COLUMNS
-    assert len(df) == 2 * 3 * 2 and set(df.thrust_model) == {"quasi-static", "leishman-beddoes"}
+    assert len(df) == 2 * 3 * 3
+    assert set(df.thrust_model) == {"quasi-static", "leishman-beddoes", "two-way"}
     assert png.stat().st_size > 10_000
     # The figure: thrust (top) and power (bottom) for each Hs; its table-node markers are the
     # printed thrust at the nodes (6 and 12 kn) of each model.
@@ -67,7 +69,7 @@ def test_show_csv_has_the_promised_columns_and_eq1_power(built, capsys, tmp_path
     assert len(fig.axes) == 4
     for ax, hs in zip(fig.axes[:2], (2.0, 3.0), strict=True):
         assert ax.get_title().startswith(f"Hs = {hs:g} m") and ax.get_ylabel() == "foil thrust [kN]"
-        curves, markers = ax.lines[0:4:2], ax.lines[1:4:2]
+        curves, markers = ax.lines[0:6:2], ax.lines[1:6:2]
         for curve, mark in zip(curves, markers, strict=True):
             model = curve.get_label().split("(")[1].rstrip(")").replace("L-B", "leishman-beddoes")
             np.testing.assert_array_equal(mark.get_xdata(), [6.0, 12.0])
@@ -87,6 +89,31 @@ def test_show_csv_has_the_promised_columns_and_eq1_power(built, capsys, tmp_path
                 "--thrust-model", "quasi-static", "--format", "csv"])  # fmt: skip
     assert one == 0
     assert set(pd.read_csv(io.StringIO(capsys.readouterr().out)).thrust_model) == {"quasi-static"}
+    # model 3 (issue 12): its own rows, the same added resistance columns as the other models
+    one = main(["tables", "show", str(ship), "--hs-m", "2", "--tp-s", "9", "--heading-deg",
+                "180", "--speed-kn", "6", "--tables", str(d), "--settings", str(settings),
+                "--thrust-model", "two-way", "--format", "csv"])  # fmt: skip
+    assert one == 0
+    m3 = pd.read_csv(io.StringIO(capsys.readouterr().out))
+    assert list(m3.thrust_model) == ["two-way"] and np.isfinite(m3.foil_thrust_kn[0])
+
+
+def test_build_selects_thrust_models(built, capsys, tmp_path):
+    """`tables build --thrust-model` builds only those models; a table without a model is
+    rebuilt when that model is asked for, and `tables show` of a model the file lacks exits 2."""
+    ship, _, settings = built
+    base = ["tables", "build", str(ship), "--out", str(tmp_path), "--jobs", "1", "--quiet",
+            "--settings", str(settings)]  # fmt: skip
+    assert main([*base, "--thrust-model", "quasi-static"]) == 0
+    (f,) = tmp_path.glob("general_cargo_*.nc")
+    with xr.open_dataset(f) as ds:
+        assert list(ds.thrust_model.values) == ["quasi-static"]
+    rc = main(["tables", "show", str(ship), "--hs-m", "2", "--tp-s", "9", "--speed-kn", "6",
+               "--tables", str(tmp_path), "--settings", str(settings), "--thrust-model",
+               "two-way"])  # fmt: skip
+    assert rc == 2 and "two-way" in capsys.readouterr().err
+    assert main([*base, "--thrust-model", "quasi-static"]) == 0
+    assert "up to date" in capsys.readouterr().out
 
 
 def test_show_outside_the_grid_and_missing_tables_exit_2(built, capsys, tmp_path):

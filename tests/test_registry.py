@@ -28,10 +28,13 @@ def test_thrust_models_have_force_functions_and_table_labels():
         module, _, name = info.implementation.partition(":")
         assert callable(getattr(importlib.import_module(module), name))
     from wavefoil_routes.cli.foil import OSCILLATE
+    from wavefoil_routes.registry import SECTION_FORCE_MODELS, TWO_WAY
 
-    assert [m.value for m in ForceModel] == list(THRUST_MODELS.names)
     assert [m.value for m in ThrustModelOption] == list(THRUST_MODELS.names)
-    assert set(OSCILLATE) == set(THRUST_MODELS.names)
+    # foil oscillate runs the section force laws on prescribed motions; two-way couples the ship
+    assert [m.value for m in ForceModel] == list(SECTION_FORCE_MODELS.names)
+    assert set(OSCILLATE) == set(SECTION_FORCE_MODELS.names)
+    assert set(THRUST_MODELS.names) == set(SECTION_FORCE_MODELS.names) | {TWO_WAY.name}
 
 
 def test_every_hindcast_source_has_a_variable_map():
@@ -48,7 +51,7 @@ def test_unknown_names_are_errors_listing_the_valid_ones():
     with pytest.raises(UserInputError, match="unknown thrust model.*lb.*leishman-beddoes"):
         THRUST_MODELS.check_all(["quasi-static", "lb"])
     assert THRUST_MODELS.check_all(["leishman-beddoes"]) == ("leishman-beddoes",)
-    with pytest.raises(ValueError, match="'quasi-static' or 'leishman-beddoes'"):
+    with pytest.raises(ValueError, match="'quasi-static', 'leishman-beddoes' or 'two-way'"):
         StudyConfig.model_validate(
             {
                 "ship": "s.yaml",

@@ -33,8 +33,11 @@ def test_shipped_tables_match_the_case_vessel_config(ship, shipped):
     assert shipped.attrs["tables_key"] == tables_key(ship, TablesConfig())
     assert shipped.source.startswith(str(SHIPPED_TABLES_DIR))
     ds = shipped.ds
-    assert ds.sizes == {"thrust_model": 2, "hs_m": 17, "tp_s": 20, "heading_deg": 5,
-                        "speed_kn": 7}  # fmt: skip
+    assert ds.sizes == {"thrust_model": ds.sizes["thrust_model"], "hs_m": 17, "tp_s": 20,
+                        "heading_deg": 5, "speed_kn": 7}  # fmt: skip
+    # models 1 and 2 always; model 3 (two-way) once the shipped file is rebuilt with it
+    assert shipped.thrust_models in (["quasi-static", "leishman-beddoes"],
+                                     ["quasi-static", "leishman-beddoes", "two-way"])  # fmt: skip
     assert np.all(np.isfinite(ds["foil_thrust_n"].values))
 
 
@@ -56,7 +59,7 @@ def test_subset_rebuild_reproduces_shipped_nodes(ship, shipped):
         "hs_m": [2.5, 4.5], "tp_s": [5.0, 9.0], "heading_deg": [135.0, 180.0],
         "speed_kn": [9.0, 12.0],
     })  # fmt: skip
-    new = build_tables(ship, sub, jobs=1, progress=False)
+    new = build_tables(ship, sub, jobs=1, progress=False, models=tuple(shipped.thrust_models))
     old = shipped.ds.sel(hs_m=sub.hs_m, tp_s=sub.tp_s, heading_deg=sub.heading_deg,
                          speed_kn=sub.speed_kn)  # fmt: skip
     for v in ("foil_thrust_n", "emerged_time_frac", "aoa_std_rad", "heave_std_m"):

@@ -27,6 +27,8 @@ __all__ = [
     "THRUST_MODELS",
     "QUASI_STATIC",
     "LEISHMAN_BEDDOES",
+    "TWO_WAY",
+    "SECTION_FORCE_MODELS",
     "HINDCAST_SOURCES",
 ]
 
@@ -114,8 +116,18 @@ LEISHMAN_BEDDOES = ModelInfo(
     "wavefoil_routes.foil.leishman_beddoes:leishman_beddoes",
 )
 
+#: Model 3 of the route study: heave and pitch in the time domain, coupled two ways with the
+#: foils' L-B forces (docs/two_way.md). Not a section force model: ``foil oscillate`` lacks it.
+TWO_WAY = ModelInfo(
+    "two-way",
+    "model 3 (two-way)",
+    "wavefoil_routes.tables.two_way:case_thrust_two_way",
+)
+
 #: The foil thrust models, by name.
-THRUST_MODELS = Registry("thrust model", (QUASI_STATIC, LEISHMAN_BEDDOES))
+THRUST_MODELS = Registry("thrust model", (QUASI_STATIC, LEISHMAN_BEDDOES, TWO_WAY))
+#: The models that are a section force law (run on prescribed motions by ``foil oscillate``).
+SECTION_FORCE_MODELS = Registry("section force model", (QUASI_STATIC, LEISHMAN_BEDDOES))
 
 _READERS = "wavefoil_routes.hindcast.readers:VARIABLE_MAPS"
 

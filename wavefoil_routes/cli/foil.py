@@ -5,7 +5,7 @@ from __future__ import annotations
 import typer
 
 from ..errors import UserInputError
-from ..registry import LEISHMAN_BEDDOES, QUASI_STATIC, THRUST_MODELS
+from ..registry import LEISHMAN_BEDDOES, QUASI_STATIC, SECTION_FORCE_MODELS
 from ._common import MultiValueCommand, TableFormat, emit
 
 app = typer.Typer(
@@ -19,7 +19,7 @@ _AR_HELP = "Effective aspect ratio for the Helmbold finite-span correction (defa
 
 
 #: Foil force model of ``foil oscillate`` (the names of the model registry).
-ForceModel = THRUST_MODELS.enum("ForceModel")
+ForceModel = SECTION_FORCE_MODELS.enum("ForceModel")
 
 
 def _oscillate_quasi_static(alpha, q, speed_m_s, dt, chord_m, section, ar):

@@ -41,8 +41,9 @@ def simulate(
     plot: Path | None = typer.Option(None, "--plot", help="Plot heave, pitch, angle of attack."),
 ) -> None:
     """Coupled heave-pitch time-domain simulation of one sea state with the foils' forces fed
-    back at every step; prints mean_thrust_kn, heave_std_m, pitch_std_deg, alpha_mean_deg,
-    alpha_std_deg, alpha_max_deg, emergence_fraction."""
+    back at every step; prints heave_std_m, pitch_std_deg, added_resistance_kn (irregular
+    seas), mean_thrust_kn (along the ship's x axis, as the tables), mean_thrust_horizontal_kn,
+    alpha_mean_deg, alpha_std_deg, alpha_max_deg, emergence_fraction."""
     import numpy as np
     import pandas as pd
 

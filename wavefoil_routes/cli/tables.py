@@ -49,15 +49,20 @@ def build(
     scheduler: str = typer.Option(
         None, "--scheduler", help="Dask scheduler address, e.g. tcp://10.0.0.5:8786."
     ),
+    thrust_model: list[ThrustModelOption] = typer.Option(
+        None, "--thrust-model", help="Build only these thrust models (repeat; default: all)."
+    ),
 ) -> None:
-    """Build the tables of SHIP.yaml into --out (skipped when the ship config is unchanged)."""
+    """Build the tables of SHIP.yaml into --out (skipped when the ship config is unchanged and
+    the file holds the thrust models asked for)."""
     from ..config import load_ship
     from ..tables.build import ensure_tables
 
+    models = tuple(dict.fromkeys(m.value for m in thrust_model)) if thrust_model else None
     ship = load_ship(ship_file)
     path, built = ensure_tables(
         ship, out, _settings(settings), jobs=jobs, progress=not quiet, force=force,
-        backend=backend, scheduler=scheduler,
+        backend=backend, scheduler=scheduler, models=models or THRUST_MODELS.names,
     )  # fmt: skip
     typer.echo(f"{'built' if built else 'up to date'}: {path}")
 
@@ -80,7 +85,7 @@ def show(
     ),
     speed_kn: list[float] = typer.Option(None, "--speed-kn", help="Ship speeds, kn"),
     thrust_model: ThrustModelOption = typer.Option(
-        None, "--thrust-model", help="Only this thrust model (default: both)"
+        None, "--thrust-model", help="Only this thrust model (default: all the table holds)"
     ),
     tables_dir: Path = typer.Option(
         None, "--tables", help="Folder of table files (default: the package's shipped tables)"
@@ -108,7 +113,8 @@ def show(
     tp = _values(tp_s, "--tp-s", (9.1,))
     hd = _values(heading_deg, "--heading-deg", (180.0,))
     vk = _values(speed_kn, "--speed-kn", tables.ds["speed_kn"].values)
-    models = [thrust_model.value] if thrust_model is not None else list(THRUST_MODELS.names)
+    models = [thrust_model.value] if thrust_model is not None else tables.thrust_models
+    tables.check_thrust_models(models)
     df = performance_frame(ship, tables, hs, tp, hd, vk, models)
     emit(df, fmt)
     if plot is not None:

@@ -14,9 +14,10 @@ does, for every ship of the batch, what :func:`.time_domain.integrate` with a
    :mod:`wavefoil_routes.foil.unsteady_span`, the path of ``leishman_beddoes``), or model 1's
    tabulated quasi-static coefficients;
 3. the foils' heave force and pitch moment, held over the step;
-4. the classical Runge-Kutta step of the linear hull, written as the matrices it amounts to
-   for a linear system, ``y+ = P y + Q0 u0 + Qh uh + Q1 u1`` (:func:`rk4_matrices`; the
-   same polynomial in ``dt A`` as the four stages, one matrix-vector product instead of four).
+4. the step of the linear hull in its eigenvector coordinates (:func:`modal_step`): either
+   the classical Runge-Kutta step of :func:`.time_domain.integrate` multiplied out (the same
+   polynomial in ``dt A`` as the four stages), or the exact exponential step for the wave
+   force interpolated quadratically over the step, which is stable at the foils' step.
 
 The wave inputs are unit-Hs series scaled by each ship's Hs (the realisations share their
 phases across Hs). Statistics are accumulated over the steps at or after ``rec0``; histories
@@ -25,13 +26,15 @@ are written when the history arrays have a row per step.
 
 from __future__ import annotations
 
+import math
+
 import numba
 import numpy as np
 
 from ..foil.leishman_beddoes import _block_inputs, _kernel_constants, _section_step
 from ..foil.unsteady_span import span_correct
 
-__all__ = ["rk4_matrices", "coupled_chunk", "N_SHIP_ACC", "N_SEC_ACC"]
+__all__ = ["rk4_matrices", "modal_step", "STEP_METHODS", "coupled_chunk", "N_SHIP_ACC", "N_SEC_ACC"]
 
 #: Per-ship sums: thrust along the ship's x axis, thrust along the horizontal, dry steps,
 #: record steps, heave, heave^2, pitch, pitch^2.
@@ -61,33 +64,73 @@ def rk4_matrices(a: np.ndarray, b: np.ndarray, dt: float):
 
 #: Largest relative error of the modal step matrices against the dense ones.
 MODAL_TOL = 1e-9
+#: Step methods of :func:`modal_step`.
+STEP_METHODS = ("exponential", "rk4")
 
 
-def rk4_modal(a: np.ndarray, b: np.ndarray, dt: float):
-    """The Runge-Kutta step of :func:`rk4_matrices` in the eigenvector coordinates of ``a``,
-    ``z = V^-1 y``: ``z+ = p(dt lambda) z + M0 u0 + Mh uh + M1 u1`` with ``p`` RK4's
-    stability polynomial (diagonal: O(n) per step instead of O(n^2)); the first four states
-    ``y[:4] = Re(V[:4] z)``.
+def _phi(x: np.ndarray, k: int) -> np.ndarray:
+    """``phi_k(x) = sum_j x**j / (j + k)!`` (``phi_1 = (e^x - 1)/x`` ...), by its series for
+    ``|x| < 1`` and the closed form elsewhere."""
+    x = np.asarray(x, complex)
+    out = np.empty_like(x)
+    small = np.abs(x) < 1.0
+    xs = x[small]
+    term = np.full(xs.shape, 1.0 / math.factorial(k), complex)
+    acc = term.copy()
+    for j in range(1, 30):
+        term = term * xs / (j + k)
+        acc = acc + term
+    out[small] = acc
+    xl = x[~small]
+    r = np.exp(xl)
+    for j in range(k):
+        r = r - xl**j / math.factorial(j)
+    out[~small] = r / xl**k
+    return out
 
-    Returns ``(lam_p, m0, mh, m1, vout, vinv)``, or None when the eigenvectors are too
-    ill-conditioned to reproduce the dense step to :data:`MODAL_TOL`.
+
+def modal_step(a: np.ndarray, b: np.ndarray, dt: float, method: str = "exponential"):
+    """One step of ``y' = a y + b u`` in the eigenvector coordinates of ``a``, ``z = V^-1 y``:
+    ``z+ = p z + M0 u0 + Mh uh + M1 u1`` with the input ``u0`` at the start of the step,
+    ``uh`` at its middle and ``u1`` at its end; the first four states ``y[:4] = Re(V[:4] z)``.
+    Diagonal, so O(n) per step instead of O(n^2).
+
+    ``method`` ``"rk4"``: exactly the classical Runge-Kutta step of :func:`rk4_matrices`
+    (``p`` its stability polynomial; stable for ``dt |lambda| < 2.78``). ``"exponential"``:
+    the exact solution for the input interpolated quadratically through ``u0, uh, u1``
+    (``p = exp(dt lambda)``, ``M0 = dt (phi1 - 3 phi2 + 4 phi3) V^-1 b``, ``Mh = dt (4 phi2 -
+    8 phi3) V^-1 b``, ``M1 = dt (4 phi3 - phi2) V^-1 b`` with the ``phi_k`` functions of
+    ``dt lambda``; Simpson's weights as ``dt -> 0``); stable at any step, so the hull does not
+    limit the step of the foils' model. An input held over the step enters as ``M0 + Mh + M1
+    = dt phi1 V^-1 b``.
+
+    Returns ``(p, m0, mh, m1, vout)``, or None when the eigenvectors are too ill-conditioned
+    (the modal RK4 step off the dense one by more than :data:`MODAL_TOL`).
     """
+    if method not in STEP_METHODS:
+        raise ValueError(f"method {method!r}: one of {STEP_METHODS}")
     lam, v = np.linalg.eig(a)
     vinv = np.linalg.inv(v)
     x = dt * lam
-    lam_p = 1.0 + x + x**2 / 2.0 + x**3 / 6.0 + x**4 / 24.0
     vb = vinv @ b
-    m0 = (dt * (1.0 + x + x**2 / 2.0 + x**3 / 4.0) / 6.0)[:, None] * vb
-    mh = (dt * (4.0 + 2.0 * x + x**2 / 2.0) / 6.0)[:, None] * vb
-    m1 = (dt / 6.0) * vb
+    rk = 1.0 + x + x**2 / 2.0 + x**3 / 6.0 + x**4 / 24.0
+    r0 = (dt * (1.0 + x + x**2 / 2.0 + x**3 / 4.0) / 6.0)[:, None] * vb
+    rh = (dt * (4.0 + 2.0 * x + x**2 / 2.0) / 6.0)[:, None] * vb
+    r1 = (dt / 6.0) * vb
     p, q0, qh, q1 = rk4_matrices(a, b, dt)
-    err_p = np.abs((v * lam_p) @ vinv - p).max() / np.abs(p).max()
+    err_p = np.abs((v * rk) @ vinv - p).max() / np.abs(p).max()
     err_q = max(np.abs((v @ m - q).real).max() / np.abs(q).max()
-                for m, q in ((m0, q0), (mh, qh), (m1, q1)))  # fmt: skip
+                for m, q in ((r0, q0), (rh, qh), (r1, q1)))  # fmt: skip
     if max(err_p, err_q) > MODAL_TOL:
         return None
-    return (np.ascontiguousarray(lam_p), np.ascontiguousarray(m0), np.ascontiguousarray(mh),
-            np.ascontiguousarray(m1), np.ascontiguousarray(v[:4]), vinv)  # fmt: skip
+    if method == "exponential":
+        f1, f2, f3 = _phi(x, 1), _phi(x, 2), _phi(x, 3)
+        rk = np.exp(x)
+        r0 = (dt * (f1 - 3.0 * f2 + 4.0 * f3))[:, None] * vb
+        rh = (dt * (4.0 * f2 - 8.0 * f3))[:, None] * vb
+        r1 = (dt * (4.0 * f3 - f2))[:, None] * vb
+    return (np.ascontiguousarray(rk), np.ascontiguousarray(r0), np.ascontiguousarray(rh),
+            np.ascontiguousarray(r1), np.ascontiguousarray(v[:4]))  # fmt: skip
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -100,7 +143,7 @@ def coupled_chunk(
 ):  # fmt: skip
     """Advance the batch ``n_steps`` steps (module docstring).
 
-    ``lam_p, m0, mh, m1, vout`` the modal step of :func:`rk4_modal`, ``fhalf``
+    ``lam_p, m0, mh, m1, vout`` the modal step of :func:`modal_step`, ``fhalf``
     ``(2 n_steps + 1, 2)`` the unit-Hs hull wave force at the half steps of the chunk and
     ``ramp`` its factor there, ``z`` ``(n_hs, n)`` the modal states, updated; ``wave``
     ``(n_steps, 4 ns + 3)`` unit-Hs section series at the steps

@@ -45,7 +45,7 @@ from ..foil.leishman_beddoes import (  # the kernel's private setup, shared on p
     _setup,
 )  # fmt: skip
 from ..seastate.realisation import WaveComponents
-from ._coupled_kernel import N_SEC_ACC, N_SHIP_ACC, coupled_chunk, rk4_modal
+from ._coupled_kernel import N_SEC_ACC, N_SHIP_ACC, STEP_METHODS, coupled_chunk, modal_step
 from .state_space import RadiationFit
 from .strip_theory import StripModel, solve_motions
 from .time_domain import cummins_system
@@ -109,6 +109,7 @@ def run_two_way(
     ramp_s: float = 60.0,
     histories: bool = False,
     chunk: int = CHUNK,
+    method: str = "exponential",
 ) -> TwoWayResult:
     """Model 3 for a batch of Hs (module notes).
 
@@ -133,6 +134,12 @@ def run_two_way(
         Ramp of the hull's wave force. [s]
     histories
         Keep the per-step series of the first Hs.
+    chunk
+        Steps per call of the compiled loop.
+    method
+        Step of the hull (:func:`._coupled_kernel.modal_step`): ``"exponential"`` (exact for
+        the quadratically interpolated wave force, stable at any step) or ``"rk4"`` (the
+        Runge-Kutta step of :func:`.time_domain.integrate`, ``dt |lambda| < 2.5`` checked).
     """
     if foil.force_model not in FORCE_MODELS:
         raise UserInputError(f"force model {foil.force_model!r}: expected one of {FORCE_MODELS}")
@@ -140,18 +147,21 @@ def run_two_way(
     nh, ns = hs.size, geom.size
     nb = nh * ns
     system = cummins_system(model, fit, speed_m_s)
-    lam = np.abs(np.linalg.eigvals(system.a)).max()
-    if dt_s * lam > 2.5:
-        raise UserInputError(
-            f"time step {dt_s} s too long for the fastest pole |lambda| = {lam:.3g} 1/s "
-            f"(need dt < {2.5 / lam:.3g} s)"
-        )
-    modal = rk4_modal(system.a, system.b, dt_s)
+    if method not in STEP_METHODS:
+        raise UserInputError(f"step method {method!r}: expected one of {STEP_METHODS}")
+    if method == "rk4":
+        lam = np.abs(np.linalg.eigvals(system.a)).max()
+        if dt_s * lam > 2.5:
+            raise UserInputError(
+                f"time step {dt_s} s too long for the fastest pole |lambda| = {lam:.3g} 1/s "
+                f"(need dt < {2.5 / lam:.3g} s)"
+            )
+    modal = modal_step(system.a, system.b, dt_s, method)
     if modal is None:
         raise NotImplementedPhysicsError(
             "the Cummins system's eigenvectors are too ill-conditioned for the modal step"
         )
-    lam_p, m0, mh, m1, vout, _ = modal
+    lam_p, m0, mh, m1, vout = modal
     # wave inputs: hull force at half steps, section kinematics at steps (zero RAOs)
     beta = heading_rad + comps.dtheta[0]
     om_e = comps.encounter(heading_rad, speed_m_s)[0]

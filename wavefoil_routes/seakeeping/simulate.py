@@ -39,9 +39,10 @@ from ..foil.geometry import foil_sections
 from ..foil.kinematics import geometry_from_sections
 from ..seastate.realisation import WaveComponents, elevation, pm_components_periodic, sea_state_seed
 from .added_resistance import qtf_from_solution
+from .coupled import FoilOptions, run_two_way
 from .state_space import fit_radiation
 from .strip_theory import StripModel, ship_strip_model, solve_motions
-from .time_domain import FoilFeedback, cummins_system, integrate, wave_force
+from .time_domain import cummins_system, integrate, wave_force
 
 __all__ = [
     "SeaStateRun",
@@ -150,58 +151,62 @@ def simulate_sea_state(
         )
     model = ship_strip_model(ship)
     fit = fit_radiation(model)
-    system = cummins_system(model, fit, speed_m_s)
     t_start = 2 * _RAMP_S
     n_rec = int(round(duration_s / dt_s))
     if not regular and abs(n_rec * dt_s - duration_s) > 1e-9 * duration_s:
         raise UserInputError(f"duration_s {duration_s} must be a multiple of dt_s {dt_s}")
     n = int(round(t_start / dt_s)) + n_rec
     th = np.arange(2 * n + 1) * dt_s / 2
-    force = wave_force(model, comps, speed_m_s, heading_rad, th)[0]
-    ramp = np.where(th < _RAMP_S, 0.5 * (1.0 - np.cos(np.pi * th / _RAMP_S)), 1.0)
-    force *= ramp[:, None]
-    fb = None
-    if thrust_model == "two-way":
-        fs = foil_sections(ship)
-        fb = FoilFeedback(
-            geometry_from_sections(fs, np.radians(ship.foils.pitch_deg)), comps, speed_m_s,
-            heading_rad, dt_s, n, model.rho,
-            ship.foils.section, force_model=coupled_forces,
-            unsteady_lift=ship.foils.unsteady_lift, large_angle=ship.foils.large_angle,
-        )  # fmt: skip
-    y = integrate(system.a[None], system.b[None], dt_s, force[:, None], feedback=fb)[:, 0]
     t = th[::2]
     keep = np.arange(n) >= n - n_rec
     tk = t[:-1][keep] - t_start
+    fs = None
+    if thrust_model == "two-way":
+        fs = foil_sections(ship)
+        geom = geometry_from_sections(fs, np.radians(ship.foils.pitch_deg))
+        opts = FoilOptions(
+            section=ship.foils.section, unsteady_lift=ship.foils.unsteady_lift,
+            large_angle=ship.foils.large_angle, force_model=coupled_forces,
+        )  # fmt: skip
+        run = run_two_way(model, fit, geom, comps, np.ones(1), speed_m_s, heading_rad, dt_s,
+                          n - n_rec, n_rec, opts, ramp_s=_RAMP_S, histories=True)  # fmt: skip
+        motion = run.motion[:, 0]
+    else:
+        force = wave_force(model, comps, speed_m_s, heading_rad, th)[0]
+        force *= np.where(th < _RAMP_S, 0.5 * (1.0 - np.cos(np.pi * th / _RAMP_S)), 1.0)[:, None]
+        system = cummins_system(model, fit, speed_m_s)
+        y = integrate(system.a[None], system.b[None], dt_s, force[:, None])[:, 0]
+        motion = y[:-1][keep, :2]
     data = {
-        "heave": (("time",), y[:-1][keep, 0], {"units": "m", "long_name": "heave (up)"}),
-        "pitch": (("time",), y[:-1][keep, 1], {"units": "rad", "long_name": "pitch (bow down)"}),
+        "heave": (("time",), motion[:, 0], {"units": "m", "long_name": "heave (up)"}),
+        "pitch": (("time",), motion[:, 1], {"units": "rad", "long_name": "pitch (bow down)"}),
     }
     stats = {
-        "heave_std_m": float(y[:-1][keep, 0].std()),
-        "pitch_std_deg": float(np.degrees(y[:-1][keep, 1].std())),
+        "heave_std_m": float(motion[:, 0].std()),
+        "pitch_std_deg": float(np.degrees(motion[:, 1].std())),
     }
     if not regular:
-        h3, h5 = record_transfer_functions(y[:-1][keep, :2], t[:-1][keep], comps, heading_rad,
-                                           speed_m_s)  # fmt: skip
+        h3, h5 = record_transfer_functions(motion, t[:-1][keep], comps, heading_rad, speed_m_s)
         raw = added_resistance_from_record(model, comps, heading_rad, speed_m_s, h3, h5)
         stats["added_resistance_kn"] = raw / 1e3
-    if fb is not None:
-        g = fb.geom
+    if fs is not None:
+        hist = run.history
         data["wave_at_foil"] = (
             ("time",),
-            elevation(comps, heading_rad, speed_m_s, t[:-1][keep], float(g.x_m.mean()))[0],
+            elevation(comps, heading_rad, speed_m_s, t[:-1][keep], float(geom.x_m.mean()))[0],
             {"units": "m", "long_name": "incident elevation above the mean foil position"},
         )
-        a = fb.alpha_rad[keep]
-        wet = fb.submerged[keep]
+        a = hist["alpha"]
+        wet = hist["submerged"]
         data["alpha"] = (("time", "section"), a, {"units": "rad", "long_name": "angle of attack"})
-        data["inflow_speed"] = (("time", "section"), fb.inflow_m_s[keep], {"units": "m/s"})
+        data["inflow_speed"] = (("time", "section"), hist["inflow"], {"units": "m/s"})
         data["submerged"] = (("time", "section"), wet.astype(np.int8), {"units": "1"})
-        data["thrust"] = (("time",), fb.thrust_n[keep], {"units": "N", "long_name": "foil thrust"})
+        data["thrust"] = (("time",), hist["thrust"], {"units": "N",
+                          "long_name": "foil thrust, horizontal"})  # fmt: skip
         aw = a[wet]
         stats |= {
-            "mean_thrust_kn": float(fb.thrust_n[keep].mean() / 1e3),
+            "mean_thrust_kn": float(run.foil_thrust_n[0] / 1e3),
+            "mean_thrust_horizontal_kn": float(run.foil_thrust_horizontal_n[0] / 1e3),
             "alpha_mean_deg": float(np.degrees(aw.mean())) if aw.size else float("nan"),
             "alpha_std_deg": float(np.degrees(aw.std())) if aw.size else float("nan"),
             "alpha_max_deg": float(np.degrees(np.abs(aw).max())) if aw.size else float("nan"),

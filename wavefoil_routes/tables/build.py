@@ -38,7 +38,7 @@ from numpy.typing import NDArray
 from ..config import ShipConfig, TablesConfig
 from ..constants import KNOT
 from ..errors import UserInputError
-from ..registry import THRUST_MODELS
+from ..registry import THRUST_MODELS, TWO_WAY
 from ..seastate.spectrum import pierson_moskowitz, spreading_quadrature
 from .lookup import fold_heading
 from .store import CONVENTIONS, table_path, tables_key, write_atomic
@@ -254,10 +254,26 @@ def _foil_spec(ship: ShipConfig) -> FoilModelSpec:
 
 
 def _run_task(args):
-    hs, tp, head, speed, geom, rao_grid, settings, foil, models = args
-    return case_thrust(
-        hs, tp, head, speed, geom, rao_grid.rao_function(speed), settings, foil, models
+    hs, tp, head, speed, geom, rao_grid, settings, foil, models, two_way = args
+    one_way = tuple(m for m in models if m != TWO_WAY.name)
+    r = case_thrust(
+        hs, tp, head, speed, geom, rao_grid.rao_function(speed), settings, foil, one_way
     )
+    if two_way is not None:  # model 3 (tables/two_way.py)
+        from .two_way import case_thrust_two_way
+
+        m3 = case_thrust_two_way(hs, tp, head, speed, geom, two_way, settings, foil)
+        r["foil_thrust_n"][TWO_WAY.name] = m3["foil_thrust_n"]
+    return r
+
+
+def _two_way_context(ship: ShipConfig, models: tuple[str, ...]):
+    """Hull model of model 3 when it is among ``models``, else None."""
+    if TWO_WAY.name not in models:
+        return None
+    from .two_way import two_way_context
+
+    return two_way_context(ship)
 
 
 def _speed_slice(grid: HydroGrid, i: int) -> HydroGrid:
@@ -352,8 +368,15 @@ def build_tables(
     )
 
     slices = [_speed_slice(grid, i) for i in range(speeds.size)]
+    models = THRUST_MODELS.check_all(models)
+    two_way = _two_way_context(ship, models)
     tasks = [
-        (it, ib, iv, (hs, tp[it], heads[ib], speeds[iv], geom, slices[iv], settings, foil, models))
+        (
+            it,
+            ib,
+            iv,
+            (hs, tp[it], heads[ib], speeds[iv], geom, slices[iv], settings, foil, models, two_way),
+        )
         for iv in range(speeds.size)[::-1]  # fast speeds (shortest steps) first
         for ib in range(heads.size)
         for it in range(tp.size)
@@ -421,6 +444,7 @@ def ensure_tables(
     force: bool = False,
     backend: str = "loky",
     scheduler: str | None = None,
+    models: tuple[str, ...] = THRUST_MODELS.names,
 ) -> tuple[Path, bool]:
     """Build and write the tables of ``ship`` into ``out_dir`` unless they are already there.
 
@@ -432,12 +456,22 @@ def ensure_tables(
         False when an up-to-date file (same ship physics and settings) was found.
     """
     path = table_path(ship, out_dir, settings)
-    if path.is_file() and not force:
+    if path.is_file() and not force and _has_models(path, models):
         return path, False
     ds = build_tables(
-        ship, settings, jobs=jobs, progress=progress, backend=backend, scheduler=scheduler
-    )
+        ship, settings, jobs=jobs, progress=progress, backend=backend, scheduler=scheduler,
+        models=models,
+    )  # fmt: skip
     return write_atomic(ds, path), True
+
+
+def _has_models(path: Path, models: tuple[str, ...]) -> bool:
+    """Whether the table file at ``path`` holds every one of ``models``."""
+    from .variables import THRUST_MODEL_DIM
+
+    with xr.open_dataset(path) as ds:
+        have = {str(m) for m in ds[THRUST_MODEL_DIM].values}
+    return set(models) <= have
 
 
 def direct_sea_state(
@@ -466,10 +500,11 @@ def direct_sea_state(
     omega = hydro_omega_grid(settings)
     heads = np.array([beta]) if settings.spreading_s is None else _hydro_headings(settings)
     grid = hydro_grid(ship, np.array([speed_m_s]), heads, omega)
-    r = case_thrust(
-        np.array([hs_m]), tp_s, beta, speed_m_s, _geometry(ship), grid.rao_function(speed_m_s),
-        settings, _foil_spec(ship), models,
-    )  # fmt: skip
+    models = THRUST_MODELS.check_all(models)
+    r = _run_task((
+        np.array([hs_m]), tp_s, beta, speed_m_s, _geometry(ship), grid, settings,
+        _foil_spec(ship), models, _two_way_context(ship, models),
+    ))  # fmt: skip
     out = {"foil_thrust_n": {m: float(v[0]) for m, v in r["foil_thrust_n"].items()}}
     for k, v in r.items():
         if k != "foil_thrust_n":

@@ -138,7 +138,7 @@ def plot_thrust_and_power(
     hs_list = list(np.atleast_1d(hs_m))
     fig, axes = plt.subplots(2, len(hs_list), figsize=(4.2 * len(hs_list), 7), sharex=True,
                              squeeze=False)  # fmt: skip
-    colours = {"quasi-static": "tab:orange", "leishman-beddoes": "tab:blue"}
+    colours = {"quasi-static": "tab:orange", "leishman-beddoes": "tab:blue", "two-way": "tab:green"}
     models = [m for m in THRUST_MODELS if m in tables.thrust_models]
     for j, hs in enumerate(hs_list):
         df = performance_frame(ship, tables, hs, tp_s, heading_deg, speed_kn, models)

@@ -184,7 +184,7 @@ def case_thrust(
     rao: RaoFunction,
     settings: TablesConfig,
     foil: FoilModelSpec = FoilModelSpec(),
-    models: tuple[str, ...] = THRUST_MODELS.names,
+    models: tuple[str, ...] = (QUASI_STATIC.name, LEISHMAN_BEDDOES.name),
 ) -> dict[str, NDArray]:
     """Mean thrust and kinematic statistics of one (Tp, heading, speed) for a batch of Hs.
 
@@ -208,7 +208,7 @@ def case_thrust(
     foil
         Section and model options.
     models
-        Thrust models to run.
+        Thrust models to run (the one-way ones; model 3 is :mod:`.two_way`).
 
     Returns
     -------

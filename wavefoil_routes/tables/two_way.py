@@ -1,0 +1,107 @@
+"""Model 3 (``two-way``) in the performance tables: the coupled time domain per case.
+
+One case is a (Tp, heading, speed) with a batch of significant wave heights, as for models 1
+and 2 (:mod:`.thrust`), on the same time base (:func:`.thrust.time_base`), the same seeded
+realisations (:func:`.thrust.case_components`, unit Hs, scaled per Hs) and the same sections
+(mirrored in head and following long-crested seas). Each Hs is its own ship: the Cummins hull
+of :mod:`wavefoil_routes.seakeeping.time_domain` with the foils' Leishman-Beddoes forces fed
+back at every step (:func:`wavefoil_routes.seakeeping.coupled.run_two_way`), started at rest
+with the hull's wave force ramped in over :data:`RAMP_S` and :data:`START_S` discarded before
+the record. The mean thrust is along the ship's x axis with the chord at the pitch setting,
+the projection of models 1 and 2 (docs/two_way.md, "Models 2 and 3").
+
+:class:`TwoWayContext` carries what every case of a ship needs (strip model, radiation fit,
+foil options); :func:`two_way_context` builds it once per table build.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..config import ShipConfig, TablesConfig
+from ..foil.kinematics import SectionKinematicsGeometry
+from ..seakeeping.coupled import FoilOptions, run_two_way
+from ..seakeeping.state_space import RadiationFit
+from ..seakeeping.strip_theory import StripModel
+from .lookup import fold_heading
+from .thrust import FoilModelSpec, case_components, time_base
+
+__all__ = ["TwoWayContext", "two_way_context", "case_thrust_two_way", "RAMP_S", "START_S"]
+
+#: Ramp of the hull's wave force from rest. [s]
+RAMP_S = 60.0
+#: Start-up discarded before the record (the ramp plus as long again). [s]
+START_S = 120.0
+
+
+@dataclass(frozen=True)
+class TwoWayContext:
+    """Hull model of a ship for model 3: strip model and its fitted radiation memory."""
+
+    model: StripModel
+    fit: RadiationFit
+
+
+def two_way_context(ship: ShipConfig) -> TwoWayContext:
+    """The strip model and radiation fit of ``ship`` (a few seconds; once per build)."""
+    from ..seakeeping.state_space import fit_radiation
+    from ..seakeeping.strip_theory import ship_strip_model
+
+    model = ship_strip_model(ship)
+    return TwoWayContext(model=model, fit=fit_radiation(model))
+
+
+def case_thrust_two_way(
+    hs_m: NDArray,
+    tp_s: float,
+    heading_rad: float,
+    speed_m_s: float,
+    geom: SectionKinematicsGeometry,
+    ctx: TwoWayContext,
+    settings: TablesConfig,
+    foil: FoilModelSpec = FoilModelSpec(),
+) -> dict[str, NDArray]:
+    """Model 3's mean thrust and statistics of one (Tp, heading, speed) for a batch of Hs.
+
+    Returns
+    -------
+    dict of numpy.ndarray, each ``(n_hs,)``
+        ``foil_thrust_n`` [N] (ship x axis, as models 1 and 2), ``foil_thrust_horizontal_n``
+        [N], ``heave_std_m``, ``pitch_std_rad``, ``aoa_std_rad``, ``aoa_abs_max_rad``,
+        ``emerged_time_frac``.
+    """
+    hs = np.atleast_1d(np.asarray(hs_m, dtype=float))
+    beta0 = float(fold_heading(heading_rad))
+    mirror = settings.spreading_s is None and abs(np.sin(beta0)) < 1e-9
+    g = geom.take(np.flatnonzero(geom.y_m > 0), 2.0) if mirror else geom
+    dt, n_steps = time_base(tp_s, beta0, speed_m_s, float(g.chord_m.min()), settings)
+    steps_each = int(math.ceil(n_steps / settings.n_realisations))
+    n_start = int(math.ceil(START_S / dt))
+    opts = FoilOptions(
+        section=foil.section, reynolds_number=foil.reynolds_number, constants=foil.constants,
+        unsteady_lift=foil.unsteady_lift, large_angle=foil.large_angle,
+        force_model="leishman-beddoes", emergence_depth_m=settings.emergence_depth_m,
+    )  # fmt: skip
+    keys = ("foil_thrust_n", "foil_thrust_horizontal_n", "heave_std_m", "pitch_std_rad",
+            "aoa_std_rad", "emerged_time_frac")  # fmt: skip
+    out = {k: np.zeros(hs.size) for k in keys}
+    out["aoa_abs_max_rad"] = np.zeros(hs.size)
+    comps_all = case_components(tp_s, beta0, speed_m_s, steps_each * dt, settings)
+    for comps in comps_all:
+        r = run_two_way(
+            ctx.model, ctx.fit, g, comps, hs, speed_m_s, beta0, dt, n_start, steps_each, opts,
+            ramp_s=RAMP_S,
+        )  # fmt: skip
+        for k in keys:
+            v = getattr(r, k)
+            out[k] += (v**2 if k.endswith("_std_m") or k.endswith("_std_rad") else v) / len(
+                comps_all
+            )
+        out["aoa_abs_max_rad"] = np.maximum(out["aoa_abs_max_rad"], r.aoa_abs_max_rad)
+    for k in ("heave_std_m", "pitch_std_rad", "aoa_std_rad"):
+        out[k] = np.sqrt(out[k])
+    return out

@@ -113,29 +113,35 @@ def _write_hindcast(
     return path
 
 
-def _constant_tables(r_hs2=0.0, rf_hs2=0.0, thrust=0.0, emerged=0.0, head_only=False):
+def _constant_tables(r_hs2=0.0, rf_hs2=0.0, thrust=0.0, emerged=0.0, head_only=False,
+                     thrust_two_way=None):  # fmt: skip
     """Real PerformanceTables with constant values on a coarse grid (0-8 m, 3-22 s, 0-18 kn).
 
     ``r_hs2``/``rf_hs2`` are the added resistance per Hs^2 without/with foils [N/m^2], ``thrust``
-    the foil thrust [N] (both thrust models), ``emerged`` the emerged time fraction [-]. With
+    the foil thrust [N] (models 1 and 2; model 3, ``two-way``, has ``thrust_two_way``, default
+    the same), ``emerged`` the emerged time fraction [-]. With
     ``head_only`` the added resistances are those values in head seas (180 deg) and 0 in
     following seas (0 deg), linear in between.
     """
     from wavefoil_routes.tables.lookup import PerformanceTables
 
+    two = thrust if thrust_two_way is None else thrust_two_way
     hs, tp = np.array([0.0, 8.0]), np.array([3.0, 22.0])
     hd, spd = np.array([0.0, 180.0]), np.array([0.0, 18.0])
     d4 = ("hs_m", "tp_s", "heading_deg", "speed_kn")
     s4 = (2, 2, 2, 2)
     ds = xr.Dataset(
         {
-            "foil_thrust_n": (("thrust_model", *d4), np.full((2, *s4), float(thrust))),
+            "foil_thrust_n": (
+                ("thrust_model", *d4),
+                np.stack([np.full(s4, float(v)) for v in (thrust, thrust, two)]),
+            ),
             "emerged_time_frac": (d4, np.full(s4, float(emerged))),
             "added_resistance_per_hs2": (d4[1:], np.full(s4[1:], float(r_hs2))),
             "added_resistance_foils_per_hs2": (d4[1:], np.full(s4[1:], float(rf_hs2))),
         },
         coords={
-            "thrust_model": ["quasi-static", "leishman-beddoes"],
+            "thrust_model": ["quasi-static", "leishman-beddoes", "two-way"],
             "hs_m": hs,
             "tp_s": tp,
             "heading_deg": hd,

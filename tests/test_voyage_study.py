@@ -212,6 +212,33 @@ def test_zero_thrust_and_both_thrust_models(
     )
 
 
+def _mk(folder):
+    folder.mkdir(parents=True, exist_ok=True)
+    return folder
+
+
+def test_two_way_thrust_model_gives_its_own_summary_rows(
+    tmp_path, write_hindcast, constant_tables, write_study
+):
+    """A study with ``thrust_models: [two-way]`` (model 3, issue 12) sails on the tables' two-way
+    thrust: summary rows labelled two-way, and with more thrust than model 2 on the same
+    voyages (30 vs 20 kN) a larger saving, the monotonicity of Eq. 1."""
+    hc = write_hindcast(tmp_path / "sea.nc", hs=2.0, tp=8.0)
+    path = write_study(tmp_path, hc, routes=(("B", ["forward"]),), n_voyages=2,
+                       thrust_models=["leishman-beddoes", "two-way"])  # fmt: skip
+    res = run_study(load_study(path), tables=constant_tables(3000.0, 2000.0, 20e3,
+                                                             thrust_two_way=30e3))  # fmt: skip
+    s = res.summary.set_index("thrust_model")
+    assert set(s.index) == {"leishman-beddoes", "two-way"}
+    assert s.loc["two-way", "mean_saving_pct"] > s.loc["leishman-beddoes", "mean_saving_pct"]
+    one = run_study(
+        load_study(write_study(_mk(tmp_path / "one"), hc, routes=(("B", ["forward"]),), n_voyages=2,
+                               thrust_models=["two-way"])),
+        tables=constant_tables(3000.0, 2000.0, 20e3, thrust_two_way=30e3),
+    )  # fmt: skip
+    assert list(one.summary.thrust_model.unique()) == ["two-way"]
+
+
 def test_wave_direction_convention_end_to_end(
     tmp_path, write_hindcast, constant_tables, write_study, ship, routes_yaml
 ):

@@ -93,7 +93,8 @@ def modal_step(a: np.ndarray, b: np.ndarray, dt: float, method: str = "exponenti
     """One step of ``y' = a y + b u`` in the eigenvector coordinates of ``a``, ``z = V^-1 y``:
     ``z+ = p z + M0 u0 + Mh uh + M1 u1`` with the input ``u0`` at the start of the step,
     ``uh`` at its middle and ``u1`` at its end; the first four states ``y[:4] = Re(V[:4] z)``.
-    Diagonal, so O(n) per step instead of O(n^2).
+    Diagonal, so O(n) per step instead of O(n^2); of each conjugate pair of modes only one is
+    stepped.
 
     ``method`` ``"rk4"``: exactly the classical Runge-Kutta step of :func:`rk4_matrices`
     (``p`` its stability polynomial; stable for ``dt |lambda| < 2.78``). ``"exponential"``:
@@ -129,8 +130,12 @@ def modal_step(a: np.ndarray, b: np.ndarray, dt: float, method: str = "exponenti
         r0 = (dt * (f1 - 3.0 * f2 + 4.0 * f3))[:, None] * vb
         rh = (dt * (4.0 * f2 - 8.0 * f3))[:, None] * vb
         r1 = (dt * (4.0 * f3 - f2))[:, None] * vb
-    return (np.ascontiguousarray(rk), np.ascontiguousarray(r0), np.ascontiguousarray(rh),
-            np.ascontiguousarray(r1), np.ascontiguousarray(v[:4]))  # fmt: skip
+    # a real system's complex modes come in conjugate pairs with conjugate states (real
+    # inputs): keep one of each pair and double its output, ``Re(v z + conj(v z)) = 2 Re(v z)``
+    keep = lam.imag >= 0.0
+    vout = v[:4] * np.where(lam.imag > 0.0, 2.0, 1.0)
+    return tuple(np.ascontiguousarray(x) for x in
+                 (rk[keep], r0[keep], rh[keep], r1[keep], vout[:, keep]))  # fmt: skip
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")

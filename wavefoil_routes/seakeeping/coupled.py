@@ -194,7 +194,7 @@ def run_two_way(
     else:
         qs_cn, qs_cc, model_id = np.zeros(1), np.zeros(1), 0
     # accumulators
-    z = np.zeros((nh, system.n_states), complex)
+    z = np.zeros((nh, lam_p.size), complex)
     ship_acc = np.zeros((nh, N_SHIP_ACC))
     sec_acc = np.zeros((nb, N_SEC_ACC))
     motion = np.zeros((n_record, nh, 2))

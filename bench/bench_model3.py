@@ -1,0 +1,83 @@
+"""Benchmark: model 3 (two-way coupled time domain) in the performance tables.
+
+Figures:
+
+* ``model3_ns_per_section_step``: wall time of one table case of model 3
+  (:func:`wavefoil_routes.tables.two_way.case_thrust_two_way`: case vessel, Tp 9 s, head seas,
+  12 kn, the 17 Hs of the default grid, default time base, start-up included) per section
+  and step (sections x Hs x steps, start-up steps included), one core;
+* ``model3_table_build_s``: ``build_tables`` of the full default grid with only the two-way
+  model, 2 jobs (hydrodynamics and the radiation fit included);
+* ``model3_subset_s``, ``model2_subset_s`` and ``model3_to_model2_subset_ratio``: the same
+  sub-grid (every heading and speed, Tp 5 / 9 / 13 s, all Hs) built with only model 3 and with
+  only model 2, one after the other on 2 jobs: a same-run ratio, robust to the machine's load.
+
+Target (issue 12): model 3 adds at most the model-2 build time.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def _ship():
+    from wavefoil_routes.config import load_ship
+
+    return load_ship(REPO / "configs" / "ship" / "general_cargo.yaml")
+
+
+def per_section_step() -> float:
+    import numpy as np
+
+    from wavefoil_routes.config import TablesConfig
+    from wavefoil_routes.constants import KNOT
+    from wavefoil_routes.tables.build import _foil_spec, _geometry
+    from wavefoil_routes.tables.thrust import time_base
+    from wavefoil_routes.tables.two_way import START_S, case_thrust_two_way, two_way_context
+
+    ship = _ship()
+    settings = TablesConfig()
+    ctx = two_way_context(ship)
+    geom, foil = _geometry(ship), _foil_spec(ship)
+    hs = np.asarray(settings.hs_m, float)
+    args = (hs, 9.0, np.pi, 12 * KNOT, geom, ctx, settings, foil)
+    case_thrust_two_way(*args)  # compile / load the cache
+    t0 = time.perf_counter()
+    case_thrust_two_way(*args)
+    elapsed = time.perf_counter() - t0
+    half = geom.take(np.flatnonzero(geom.y_m > 0))  # head seas: mirrored sections
+    dt, n = time_base(9.0, np.pi, 12 * KNOT, float(half.chord_m.min()), settings)
+    steps = n + int(np.ceil(START_S / dt))
+    return elapsed / (steps * half.size * hs.size) * 1e9
+
+
+def build_s(settings, models) -> float:
+    from wavefoil_routes.tables.build import build_tables
+
+    t0 = time.perf_counter()
+    build_tables(_ship(), settings, jobs=2, progress=False, models=models)
+    return time.perf_counter() - t0
+
+
+def run() -> dict:
+    from wavefoil_routes.config import TablesConfig
+
+    ns = per_section_step()
+    sub = TablesConfig(tp_s=[5.0, 9.0, 13.0])
+    m3 = build_s(sub, ("two-way",))
+    m2 = build_s(sub, ("leishman-beddoes",))
+    full = build_s(TablesConfig(), ("two-way",))
+    return {
+        "model3_ns_per_section_step": round(ns, 1),
+        "model3_table_build_s": round(full, 1),
+        "model3_subset_s": round(m3, 1),
+        "model2_subset_s": round(m2, 1),
+        "model3_to_model2_subset_ratio": round(m3 / m2, 3),
+    }
+
+
+if __name__ == "__main__":
+    print(run())

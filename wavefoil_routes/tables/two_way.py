@@ -105,3 +105,77 @@ def case_thrust_two_way(
     for k in ("heave_std_m", "pitch_std_rad", "aoa_std_rad"):
         out[k] = np.sqrt(out[k])
     return out
+
+
+def model_test_reductions(
+    ship: ShipConfig,
+    hs_m: NDArray,
+    tp_s: float,
+    speed_m_s: float,
+    settings: TablesConfig | None = None,
+    ctx: TwoWayContext | None = None,
+) -> dict[str, NDArray]:
+    """Resistance, heave and pitch reduction by the foils in head seas, model 3, per Hs.
+
+    The model test's quantities (../shared/seeds/000_37cc1a26f1346a7b.txt, abstract): the
+    towed ship's mean resistance with foils against without, and the heave and pitch standard
+    deviations with foils against without. With foils: model 3 on the tables' realisation and
+    time base (:func:`case_thrust_two_way`, all sections, no mirror, so the record is kept),
+    its mean thrust (ship x axis), its heave and pitch, and the added resistance from the
+    simulated motions (:func:`wavefoil_routes.seakeeping.simulate.added_resistance_from_record`).
+    Without foils: the strip theory's RAOs on the same components (heave and pitch standard
+    deviations ``sqrt(sum a_j^2 |H_j|^2 / 2)``, added resistance from the same formulation with
+    the bare-hull RAOs). Calm-water resistance from the ship's resistance model.
+
+    Returns
+    -------
+    dict of numpy.ndarray ``(n_hs,)``
+        ``resistance_reduction``, ``heave_reduction``, ``pitch_reduction`` [-] (positive: the
+        foils reduce it), ``thrust_n``, ``added_resistance_n``, ``added_resistance_foils_n``,
+        ``calm_resistance_n`` [N].
+    """
+    from ..seakeeping.simulate import added_resistance_from_record, record_transfer_functions
+    from ..seakeeping.strip_theory import solve_motions
+    from ..seastate.realisation import WaveComponents
+    from ..ship.resistance import calm_water_resistance
+    from .build import _foil_spec, _geometry
+
+    settings = settings or TablesConfig()
+    ctx = ctx or two_way_context(ship)
+    hs = np.atleast_1d(np.asarray(hs_m, float))
+    beta = np.pi
+    geom = _geometry(ship)
+    dt, n_steps = time_base(tp_s, beta, speed_m_s, float(geom.chord_m.min()), settings)
+    (comps,) = case_components(tp_s, beta, speed_m_s, n_steps * dt, settings.model_copy(
+        update={"n_realisations": 1}))  # fmt: skip
+    foil = _foil_spec(ship)
+    opts = FoilOptions(
+        section=foil.section, reynolds_number=foil.reynolds_number, constants=foil.constants,
+        unsteady_lift=foil.unsteady_lift, large_angle=foil.large_angle,
+        emergence_depth_m=settings.emergence_depth_m,
+    )  # fmt: skip
+    r = run_two_way(ctx.model, ctx.fit, geom, comps, hs, speed_m_s, beta, dt,
+                    int(math.ceil(START_S / dt)), n_steps, opts, ramp_s=RAMP_S)  # fmt: skip
+    sol = solve_motions(ctx.model, speed_m_s, beta + comps.dtheta[0], comps.omega[0])
+    rt = float(calm_water_resistance(ship, speed_m_s))
+    out = {k: np.zeros(hs.size) for k in (
+        "resistance_reduction", "heave_reduction", "pitch_reduction", "thrust_n",
+        "added_resistance_n", "added_resistance_foils_n")}  # fmt: skip
+    for i, h in enumerate(hs):
+        c = WaveComponents(comps.omega, comps.amplitude * h, comps.phase, comps.dtheta,
+                           comps.omega_e)  # fmt: skip
+        a2 = (comps.amplitude[0] * h) ** 2
+        h3, h5 = record_transfer_functions(r.motion[:, i], r.t_s, c, beta, speed_m_s)
+        raw_f = added_resistance_from_record(ctx.model, c, beta, speed_m_s, h3, h5)
+        raw = added_resistance_from_record(ctx.model, c, beta, speed_m_s, sol.heave, sol.pitch)
+        heave0 = np.sqrt(np.sum(a2 * np.abs(sol.heave) ** 2) / 2)
+        pitch0 = np.sqrt(np.sum(a2 * np.abs(sol.pitch) ** 2) / 2)
+        t = r.foil_thrust_n[i]
+        out["thrust_n"][i] = t
+        out["added_resistance_n"][i] = raw
+        out["added_resistance_foils_n"][i] = raw_f
+        out["resistance_reduction"][i] = 1.0 - (rt + raw_f - t) / (rt + raw)
+        out["heave_reduction"][i] = 1.0 - r.heave_std_m[i] / heave0
+        out["pitch_reduction"][i] = 1.0 - r.pitch_std_rad[i] / pitch0
+    out["calm_resistance_n"] = np.full(hs.size, rt)
+    return out

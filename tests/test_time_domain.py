@@ -80,13 +80,29 @@ def test_fit_reconstructs_strip_theory_coefficients(models, name):
 
 
 @pytest.mark.parametrize("name", SHIPS)
-def test_fit_stable_and_passive(models, name):
+def test_fit_stable_and_passive(models, name, configs):
     """All poles in the left half plane; the zero-speed damping matrix of the fit positive
-    semi-definite from 1e-3 x to 1e3 x the band and at infinity, up to 1e-4 of its peak."""
-    _, fit = models[name]
+    semi-definite from 1e-3 x to 1e3 x the band and at infinity, up to 1e-4 of its peak.
+
+    The rule for a fit that is not strictly passive (docs/two_way.md, section 2): accepted
+    when the negative damping is below 1e-4 of the peak and lies entirely above three times
+    the fit band (no sea state has energy there), and the Cummins system it gives is
+    asymptotically stable at every table speed 0-18 kn and with the foils' linear lift (the
+    coupled ship cannot grow). Case vessel: -2.4e-5 above 16 rad/s; tanker: passive."""
+    from wavefoil_routes.foil.geometry import foil_sections
+    from wavefoil_routes.seakeeping.state_space import _violations
+
+    model, fit = models[name]
     assert fit.is_stable()
     assert np.all(fit.poles.real < 0)
     assert passivity_margin(fit) > -1e-4
+    bad = _violations(fit)
+    assert np.all(bad > 3.0 * fit.band_rad_s[1])
+    fs = foil_sections(load_ship(configs / "ship" / f"{name}.yaml"))
+    for kn in range(0, 19, 3):
+        for foils in (None, fs):
+            lam = np.linalg.eigvals(cummins_system(model, fit, kn * KNOT, foils).a)
+            assert lam.real.max() < 0, (kn, foils is not None)
 
 
 def test_regular_waves_time_domain_matches_rao(models):

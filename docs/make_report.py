@@ -58,6 +58,7 @@ DPI = 100
 ROUTE_KEYS = ["A forward", "A reverse", "B forward", "B reverse"]
 MODEL_2 = "leishman-beddoes"
 MODEL_1 = "quasi-static"
+MODEL_3 = "two-way"
 
 
 # ============================================================================================
@@ -874,8 +875,9 @@ def run_paper_study(n_voyages: int, jobs: int, tables, keep: Path | None):
     from wavefoil_routes.errors import ModelError
 
     study = wr.load_study(STUDY_FILE)
+    models = [MODEL_2, MODEL_1] + ([MODEL_3] if MODEL_3 in tables.thrust_models else [])
     study = wr.override_study(
-        study, n_voyages=n_voyages, thrust_models=[MODEL_2, MODEL_1], zero_thrust_variant=True
+        study, n_voyages=n_voyages, thrust_models=models, zero_thrust_variant=True
     )
     failures: list[tuple[str, str]] = []
     try:
@@ -987,6 +989,45 @@ def paired_power_differences(
     return out
 
 
+def section_table4_models(rep: Report, s: pd.DataFrame, paper: dict, powers, names) -> None:
+    """Table 4 for models 1, 2 and 3 beside the paper's (model 2) value, same voyages; says so
+    when the study has no model-3 rows (tables without the two-way model)."""
+    rep.add("\n### Table 4 for models 1, 2 and 3 beside the paper: mean fuel saving [%]\n")
+    have3 = MODEL_3 in set(s["thrust_model"])
+    if not have3:
+        rep.add(
+            "**Model 3 (two-way) is not in these results**: the tables used hold no two-way "
+            "thrust model. Rebuild them with `wavefoil-routes tables build "
+            "configs/ship/general_cargo.yaml --out wavefoil_routes/data/tables --force` "
+            "(all three models by default; docs/two_way.md) and run the report again. Models 1 "
+            "and 2 only below.\n"
+        )
+    else:
+        rep.add(
+            "Model 3 couples the foils' L-B forces into the heave and pitch equations in the "
+            "time domain (docs/two_way.md); its brake power uses the same added resistance "
+            "with foils as models 1 and 2 (frequency domain, the foils' linear lift), so the "
+            "difference is the thrust alone. Same voyages (common random numbers).\n"
+        )
+    ref = paper["tables"]["table4"]["values"]
+    means = {m: pivot_cells(s, "mean_saving_pct", powers, m, False)
+             for m in (MODEL_1, MODEL_2, MODEL_3)}  # fmt: skip
+    cols = [("model 1", MODEL_1), ("model 2", MODEL_2)] + ([("model 3", MODEL_3)] if have3 else [])
+    rows = []
+    for key in ROUTE_KEYS:
+        if key not in means[MODEL_2]:
+            continue
+        row = [names.get(key, key)]
+        for j, _ in enumerate(powers):
+            row += [fmt(means[m].get(key, [np.nan] * len(powers))[j]) for _, m in cols]
+            row.append(fmt(ref[key][j]) if key in ref else "")
+        rows.append(row)
+    header = ["route direction"]
+    for p in powers:
+        header += [f"{p:g} kW {label}" for label, _ in cols] + [f"{p:g} kW paper"]
+    rep.add(markdown_table(header, rows))
+
+
 def section_study_tables(rep: Report, res, paper: dict, failures, n_voyages: int) -> dict:
     s = res.summary
     powers = [float(p) for p in paper["brake_power_kw"]]
@@ -1061,6 +1102,7 @@ def section_study_tables(rep: Report, res, paper: dict, failures, n_voyages: int
     for p in powers:
         header += [f"{p:g} kW model 1", f"{p:g} kW model 2"]
     rep.add(markdown_table(header, rows))
+    section_table4_models(rep, s, paper, powers, names)
     plt = _plt()
     fig, axes = plt.subplots(1, 4, figsize=(13, 3.4), sharey=True)
     for ax, key in zip(axes, ROUTE_KEYS, strict=True):

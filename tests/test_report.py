@@ -138,3 +138,30 @@ def test_ensemble_table4_band_and_members_reaching_the_paper(mr, paper):
     assert a_fwd.startswith(f"| {name} | 10.0 [5.0, 40.0] | 38 | 10.0 [5.0, 41.0] | 29 |")
     assert out["reach"] == [f"high (A forward, {p:g} kW)" for p in powers]
     assert "low" not in " ".join(out["reach"])
+
+
+def test_table4_of_three_models_or_a_note_without_model_3(mr, paper, tmp_path):
+    """Table 4 of models 1, 2 and 3 beside the paper: each model's mean saving in its own
+    column, the paper's value after them; without model-3 rows the section says so and shows
+    models 1 and 2 (the shipped tables may predate model 3)."""
+    powers = [float(p) for p in paper["brake_power_kw"]]
+    names = {mr.route_key(r["route"], r["direction"]): r["name"] for r in paper["routes"]}
+    level = {"quasi-static": 1.0, "leishman-beddoes": 2.0, "two-way": 3.0}
+    rows = [
+        dict(thrust_model=m, zero_thrust=False, route=k.split()[0], direction=k.split()[1],
+             brake_power_kw=p, mean_saving_pct=v + j / 10)
+        for m, v in level.items() for k in mr.ROUTE_KEYS for j, p in enumerate(powers)
+    ]  # fmt: skip
+    s = pd.DataFrame(rows)
+    rep = mr.Report(tmp_path)
+    mr.section_table4_models(rep, s, paper, powers, names)
+    text = "\n".join(rep.parts)
+    line = next(x for x in text.splitlines() if x.startswith(f"| {names['A forward']} |"))
+    cells = [c.strip() for c in line.strip("|").split("|")][1:]
+    ref = paper["tables"]["table4"]["values"]["A forward"]
+    assert cells[:4] == ["1.0", "2.0", "3.0", mr.fmt(ref[0])]
+    assert cells[4:8] == ["1.1", "2.1", "3.1", mr.fmt(ref[1])]
+    rep = mr.Report(tmp_path)
+    mr.section_table4_models(rep, s[s.thrust_model != "two-way"], paper, powers, names)
+    text = "\n".join(rep.parts)
+    assert "not in these results" in text and "model 3" not in text.split("\n| ")[1]

@@ -123,8 +123,9 @@ def test_models_2_and_3_agree_in_attached_flow(models_2_3):
 @pytest.mark.xfail(
     strict=True,
     reason="route study sec. 4.4: model 3 >= model 2 where the foils stall; measured on the "
-    "tables' realisation, Tp 9.1 s head seas: model 3 / model 2 thrust 0.95-0.99 at Hs "
-    "2.5-4.5 m, 6-18 kn (alpha max 17-81 deg), heave std +0.5 to +1.5 %, pitch std -1 %: "
+    "tables' realisation, Tp 9.1 s head seas: model 3 / model 2 thrust 0.945-1.001 at Hs "
+    "2.5-4.5 m, 6-18 kn (alpha max 17-81 deg; 0.972 here), heave std +0.5 to +1.5 %, pitch "
+    "std -1 %: "
     "stall barely changes our motions (docs/two_way.md, 'Models 2 and 3')",
 )
 def test_model_3_thrust_at_least_model_2_where_the_foils_stall(models_2_3):

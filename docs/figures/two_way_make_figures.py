@@ -118,49 +118,51 @@ def numbers() -> None:
 
 def models_2_and_3(out: Path) -> None:
     """Case vessel, head seas, Tp 9.1 s: mean foil thrust of model 2 (one-way, L-B) and model 3
-    (two-way, L-B in the loop) on the same realisation and record; printed and plotted
-    (``two_way_models_2_3.png``)."""
+    (two-way, L-B in the loop, :func:`wavefoil_routes.tables.two_way.case_thrust_two_way`) on
+    the tables' realisation and time base; printed as the markdown table of docs/two_way.md and
+    plotted (``two_way_models_2_3.png``)."""
     import matplotlib.pyplot as plt
 
     from wavefoil_routes.config import TablesConfig
-    from wavefoil_routes.foil.kinematics import geometry_from_sections
-    from wavefoil_routes.seakeeping.simulate import simulate_sea_state
-    from wavefoil_routes.tables.build import hydro_grid, hydro_omega_grid
-    from wavefoil_routes.tables.thrust import case_thrust, time_base
+    from wavefoil_routes.tables.build import _foil_spec, _geometry, hydro_grid, hydro_omega_grid
+    from wavefoil_routes.tables.thrust import case_thrust
+    from wavefoil_routes.tables.two_way import case_thrust_two_way, two_way_context
 
     ship = load_ship(Path("configs/ship/general_cargo.yaml"))
     settings = TablesConfig()
-    geom = geometry_from_sections(foil_sections(ship), np.radians(ship.foils.pitch_deg))
+    geom, foil, ctx = _geometry(ship), _foil_spec(ship), two_way_context(ship)
     speeds = np.array([6.0, 9.0, 12.0, 15.0, 18.0])
-    hs = np.array([2.5, 3.5, 4.5])
+    hs = np.array([0.5, 2.5, 3.5, 4.5])
     grid = hydro_grid(ship, speeds * KNOT, np.array([np.pi]), hydro_omega_grid(settings))
     rows = []
+    print("| speed [kn] | Hs [m] | model 2 [kN] | model 3, ship x [kN] | model 3, horizontal "
+          "[kN] | model 3 / 2 | heave std 2 / 3 [m] | pitch std 2 / 3 [deg] | alpha max "
+          "[deg] |\n|---|---|---|---|---|---|---|---|---|")  # fmt: skip
     for kn in speeds:
         u = kn * KNOT
-        m2 = case_thrust(hs, 9.1, np.pi, u, geom, grid.rao_function(u), settings,
-                         models=("leishman-beddoes",))  # fmt: skip
-        dt, n = time_base(9.1, np.pi, u, float(geom.chord_m.min()), settings)
-        record = dt * n
-        n3 = int(np.ceil(record / 0.04))
+        m2 = case_thrust(hs, 9.1, np.pi, u, geom, grid.rao_function(u), settings, foil,
+                         ("leishman-beddoes",))  # fmt: skip
+        m3 = case_thrust_two_way(hs, 9.1, np.pi, u, geom, ctx, settings, foil)
         for i, h in enumerate(hs):
-            run = simulate_sea_state(ship, u, np.pi, "two-way", hs_m=float(h), tp_s=9.1,
-                                     duration_s=record, dt_s=record / n3,
-                                     seed=settings.seed)  # fmt: skip
-            t2 = float(m2["foil_thrust_n"]["leishman-beddoes"][i]) / 1e3
-            rows.append((kn, h, t2, run.stats["mean_thrust_kn"], run.stats["alpha_max_deg"]))
-            print(f"{kn:4.0f} kn Hs {h}: model 2 {t2:6.1f} kN, model 3 "
-                  f"{run.stats['mean_thrust_kn']:6.1f} kN, alpha max "
-                  f"{run.stats['alpha_max_deg']:.0f} deg")  # fmt: skip
+            t2 = m2["foil_thrust_n"]["leishman-beddoes"][i] / 1e3
+            t3, t3h = m3["foil_thrust_n"][i] / 1e3, m3["foil_thrust_horizontal_n"][i] / 1e3
+            rows.append((kn, h, t2, t3, t3h))
+            print(f"| {kn:g} | {h:g} | {t2:.2f} | {t3:.2f} | {t3h:.2f} | {t3 / t2:.3f} | "
+                  f"{m2['heave_std_m'][i]:.3f} / {m3['heave_std_m'][i]:.3f} | "
+                  f"{np.degrees(m2['pitch_std_rad'][i]):.3f} / "
+                  f"{np.degrees(m3['pitch_std_rad'][i]):.3f} | "
+                  f"{np.degrees(m3['aoa_abs_max_rad'][i]):.0f} |")  # fmt: skip
     r = np.array(rows)
     fig, ax = plt.subplots(figsize=(6, 4))
-    for h, c in zip(hs, ("C0", "C1", "C2"), strict=True):
+    for h, c in zip(hs[1:], ("C0", "C1", "C2"), strict=True):
         sel = r[:, 1] == h
         ax.plot(r[sel, 0], r[sel, 2], c + "--o", label=f"model 2, Hs {h} m")
         ax.plot(r[sel, 0], r[sel, 3], c + "-s", label=f"model 3, Hs {h} m")
+        ax.plot(r[sel, 0], r[sel, 4], c + ":", label=f"model 3 horizontal, Hs {h} m")
     ax.set_xlabel("speed [kn]")
     ax.set_ylabel("mean foil thrust [kN]")
     ax.set_title("case vessel, head seas, Tp 9.1 s")
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=6)
     fig.tight_layout()
     fig.savefig(out / "two_way_models_2_3.png", dpi=110)
     plt.close(fig)

@@ -87,7 +87,8 @@ def test_plot_study_writes_one_figure_per_kind(study_result, tmp_path, saved_fig
 
 def test_thrust_and_power_figure_shows_the_table(ship, constant_tables, tmp_path, saved_figures):
     """Two rows (thrust, brake power) by one column per Hs; constant 12 kN thrust drawn flat at
-    12 kN for both models; node markers on the curve; power with foils below power without."""
+    12 kN for every model (the constant tables carry models 1, 2 and 3); node markers on the
+    curve; power with foils below power without."""
     tabs = constant_tables(3000.0, 1500.0, 12e3, 0.0)
     plot_thrust_and_power(ship, tabs, tmp_path / "t.png", hs_m=(2.0, 4.0), tp_s=9.0)
     (fig,) = saved_figures
@@ -98,7 +99,7 @@ def test_thrust_and_power_figure_shows_the_table(ship, constant_tables, tmp_path
         assert ax.get_title() == f"Hs = {hs:g} m, Tp = 9 s, heading 180 deg"
         curves = [ln for ln in ax.lines if ln.get_linestyle() == "-" and len(ln.get_xdata()) > 2]
         markers = [ln for ln in ax.lines if ln.get_marker() == "o"]
-        assert len(curves) == len(markers) == 2  # one per thrust model
+        assert len(curves) == len(markers) == len(tabs.thrust_models) == 3  # one per model
         for c, m in zip(curves, markers, strict=True):
             np.testing.assert_allclose(c.get_ydata(), 12.0)
             np.testing.assert_allclose(
@@ -108,7 +109,7 @@ def test_thrust_and_power_figure_shows_the_table(ship, constant_tables, tmp_path
         assert _labels(ax) == ("ship speed [kn]", "required brake power [kW]")
         without = next(ln for ln in ax.lines if ln.get_label() == "without foils")
         with_foils = [ln for ln in ax.lines if ln.get_label().startswith("with foils")]
-        assert len(with_foils) == 2
+        assert len(with_foils) == 3
         for ln in with_foils:
             assert np.all(ln.get_ydata()[1:] < without.get_ydata()[1:])
     assert ship.name in fig.get_suptitle()

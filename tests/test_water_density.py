@@ -88,7 +88,11 @@ def test_density_out_of_range_is_a_config_error(capsys, ships, tmp_path):
 def test_foil_thrust_and_added_resistance_scale_with_density(ships):
     """One sea state from scratch (Hs 3 m, Tp 8 s, head seas, 9 kn; short record): the foil
     thrust of both models (1/2 rho U^2 c C) and the added resistance (rho g zeta^2 ...) scale
-    by the density ratio, as the motions they rest on do not change."""
+    by the density ratio, as the motions they rest on do not change. Model 3 (two-way) too in
+    theory (hull mass, radiation, restoring and foil forces all scale with the density, so its
+    coupled motions do not change), but through a new radiation fit of the scaled coefficients,
+    which is not scale-invariant (other poles; memory functions within 0.1 % of the scaled
+    ones): measured 1.1e-4, allowed 1e-3."""
     from wavefoil_routes.config import TablesConfig
     from wavefoil_routes.constants import KNOT
     from wavefoil_routes.tables.build import direct_sea_state
@@ -101,6 +105,7 @@ def test_foil_thrust_and_added_resistance_scale_with_density(ships):
     a = direct_sea_state(fresh, 3.0, 8.0, np.pi, 9 * KNOT, settings)
     b = direct_sea_state(sea, 3.0, 8.0, np.pi, 9 * KNOT, settings)
     for m in b["foil_thrust_n"]:
-        assert a["foil_thrust_n"][m] == pytest.approx(RATIO * b["foil_thrust_n"][m], rel=1e-9)
+        rel = 1e-3 if m == "two-way" else 1e-9
+        assert a["foil_thrust_n"][m] == pytest.approx(RATIO * b["foil_thrust_n"][m], rel=rel)
     for k in ("added_resistance_n", "added_resistance_foils_n"):
         assert a[k] == pytest.approx(RATIO * b[k], rel=1e-9)

@@ -258,7 +258,10 @@ class PerformanceTables:
         """Raise :class:`~wavefoil_routes.errors.ConfigError` for a model the table lacks."""
         for m in models:
             if m not in self._thrust:
-                raise ConfigError(f"{self.source}: no '{m}' thrust model in the tables")
+                raise ConfigError(
+                    f"{self.source}: no '{m}' thrust model in the tables; rebuild them: "
+                    f"wavefoil-routes tables build SHIP.yaml --out DIR --force"
+                )
 
     @classmethod
     def from_file(cls, path: Path | str) -> PerformanceTables:

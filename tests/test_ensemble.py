@@ -414,3 +414,128 @@ def test_table_neutral_keys_do_not_reach_the_tables(ship):
     deep = ship.model_copy(update={"foils": ship.foils.model_copy(update={"root_depth_m": 3.0})})
     assert _tables_part(deep) != _tables_part(ship)
     assert state(deep)["foil_thrust_n"] != a["foil_thrust_n"]
+
+
+def test_each_default_member_equals_its_plain_run(tmp_path, write_study, constant_tables, configs,
+                                                  cargo_yaml, monkeypatch):  # fmt: skip
+    """Every member of configs/ensemble_default.yaml, run in one ensemble (which shares the
+    track sampling, the march of the ship without foils and the foil look-ups between members),
+    gives bit for bit the saving statistics of a plain run of the study with that member's
+    overrides written by hand: its own ship file, thrust model, and hindcast sample synthesised
+    here with the changed settings. The tables are constant test tables (added resistance in
+    head seas only, so the wave direction matters); the foil members' tables have their own
+    thrust, and root-depth-5.0m's also its own added resistance without foils (so it cannot
+    share the baseline's march)."""
+    import dataclasses
+
+    from wavefoil_routes.config import load_ensemble
+    from wavefoil_routes.hindcast.synthetic import SynthConfig, write_sample
+    from wavefoil_routes.study import load_study, override_study, run_ensemble, run_study
+
+    monkeypatch.setenv("WAVEFOIL_ROUTES_CACHE", str(tmp_path / "cache"))
+    cfg = SynthConfig(start="2003-01-01", end="2003-02-28T18:00", grid_deg=3.0)
+    write_sample(tmp_path / "sample", cfg)
+
+    def tables_ds(thrust, r_hs2=2500.0):
+        ds = constant_tables(r_hs2, 1500.0, thrust, 0.001, head_only=True).ds.copy(deep=True)
+        t = ds["foil_thrust_n"].values
+        t[0] *= 0.4  # quasi-static: its own constant thrust
+        ds["foil_thrust_n"] = (ds["foil_thrust_n"].dims, t)
+        return ds
+
+    tdir = tmp_path / "tables"
+    write_atomic(tables_ds(10e3), table_path(load_ship(cargo_yaml), tdir))
+    ens = load_ensemble(configs / "ensemble_default.yaml")
+    ships, samples, thrust = {}, {}, {}
+    own = {"aspect-ratio-free-root": (6e3, 2500.0), "root-depth-3.0m": (12e3, 2500.0),
+           "root-depth-5.0m": (8e3, 3000.0)}  # fmt: skip
+    for m in ens.members:
+        ship_over = {k.removeprefix("ship."): v for k, v in m.overrides.items() if "ship." in k}
+        if ship_over:
+            ships[m.name] = _ship_copy(cargo_yaml, tmp_path / f"{m.name}.yaml", **ship_over)
+        if m.name in own:
+            ds = tables_ds(*own[m.name])
+            write_atomic(ds, table_path(load_ship(ships[m.name]), tdir))
+        elif m.name in ships:  # table-neutral: the baseline's tables under the ship's key
+            write_atomic(tables_ds(10e3), table_path(load_ship(ships[m.name]), tdir))
+        if "hindcast.seed" in m.overrides or "hindcast.wave_dir_offset_deg" in m.overrides:
+            turn = m.overrides.get("hindcast.wave_dir_offset_deg", 0.0)
+            a, b = cfg.wave_dir_mean_deg
+            sub = dataclasses.replace(cfg, seed=m.overrides.get("hindcast.seed", cfg.seed),
+                                      wave_dir_mean_deg=(a + turn, b + turn))  # fmt: skip
+            write_sample(tmp_path / m.name, sub)
+            samples[m.name] = [str(tmp_path / m.name / "*.nc")]
+        if "thrust_model" in m.overrides:
+            thrust[m.name] = m.overrides["thrust_model"]
+    study = load_study(write_study(
+        tmp_path, str(tmp_path / "sample" / "*.nc"), n_voyages=6, tables=str(tdir),
+        window=("2003-01-01T00:00:00", "2003-02-10T00:00:00"), zero_thrust_variant=True,
+    ))  # fmt: skip
+    res = run_ensemble(study, configs / "ensemble_default.yaml", n_jobs=2)
+    stages = res.meta["ensemble"]["stages"]
+    assert stages["n_runs"] == len(ens.members) + 1
+    assert stages["n_marches"] < stages["n_runs"]  # some members do share a march
+    assert stages["n_seas"] == 4  # the baseline's sample and three synthesised ones
+    base = run_study(study)
+    pd.testing.assert_frame_equal(res.summary[list(base.summary.columns)], base.summary,
+                                  check_exact=True)  # fmt: skip
+    for m in ens.members:
+        change = {}
+        if m.name in ships:
+            change["ship"] = str(ships[m.name])
+        if m.name in samples:
+            change["hindcast_files"] = samples[m.name]
+        if m.name in thrust:
+            change["thrust_models"] = [thrust[m.name]]
+        plain = run_study(override_study(study, **change)).summary
+        rows = res.ensemble[res.ensemble["member"] == m.name].reset_index(drop=True)
+        assert len(rows) == len(plain)
+        for c in ("n_voyages", "mean_saving_pct", "ci95_low_pct", "ci95_high_pct"):
+            np.testing.assert_array_equal(rows[c].to_numpy(), plain[c].to_numpy(),
+                                          err_msg=f"{m.name} {c}")  # fmt: skip
+        assert not np.array_equal(rows["mean_saving_pct"], base.summary["mean_saving_pct"]), m.name
+
+
+def test_cached_member_tables_of_another_version_are_not_reused(env, tmp_path, monkeypatch):
+    """A member's tables in the cache are found again only by code of the same
+    TABLES_VERSION: the same file (same ship and settings key) after a version change, or
+    with another version recorded in it, is rebuilt, not reused."""
+    import wavefoil_routes.tables.build as build
+    from wavefoil_routes.config import EnsembleConfig
+    from wavefoil_routes.study import ensemble as E
+    from wavefoil_routes.study import load_study
+    from wavefoil_routes.tables import store
+    from wavefoil_routes.tables.lookup import PerformanceTables
+
+    monkeypatch.setenv("WAVEFOIL_ROUTES_CACHE", str(tmp_path / "cache"))
+    study = load_study(env["study"])
+    ens = EnsembleConfig(members=[{"name": "m", "overrides": {"ship.foils.root_depth_m": 5.0}}])
+    (member,) = E.resolve_members(study, ens, "e.yaml")
+    assert member.own_tables
+    built = []
+
+    def fake_build(ship, out_dir, **kw):  # records the build, writes version-stamped tables
+        built.append(Path(out_dir))
+        deep = PerformanceTables.from_file(
+            table_path(load_ship(env["ships"]["deep"]), env["tables"])
+        )
+        ds = deep.ds.copy()
+        ds.attrs["tables_version"] = store.TABLES_VERSION
+        return write_atomic(ds, table_path(ship, out_dir)), True
+
+    monkeypatch.setattr(build, "ensure_tables", fake_build)
+    E._member_tables(study, member, 1)
+    assert len(built) == 1 and built[0] == E.tables_cache_dir()
+    E._member_tables(study, member, 1)  # the same version: found again
+    assert len(built) == 1
+    old = E.tables_cache_dir()
+    monkeypatch.setattr(store, "TABLES_VERSION", store.TABLES_VERSION + 1)
+    assert E.tables_cache_dir() != old
+    E._member_tables(study, member, 1)  # a new version: built again, into its own folder
+    assert len(built) == 2 and built[1] == E.tables_cache_dir()
+    # a file of the old version copied into the new version's folder is not reused either
+    (E.tables_cache_dir() / table_path(member.ship, old).name).write_bytes(
+        table_path(member.ship, old).read_bytes()
+    )
+    E._member_tables(study, member, 1)
+    assert len(built) == 3

@@ -53,6 +53,7 @@ class _Context:
 
 
 _CONTEXTS: dict[tuple, _Context] = {}
+_SEAS: dict[tuple, tuple[Any, Callable]] = {}
 
 
 def _file_stamp(p: Path | str) -> tuple[str, float]:
@@ -64,10 +65,42 @@ def _tables_source(tables: Any) -> str:
     return str(getattr(tables, "source", type(tables).__name__))
 
 
+def _sea(study: StudyConfig, files: list) -> tuple[Any, Callable]:
+    """The opened hindcast of a study and its sampler along tracks, shared by every study of
+    this process with the same hindcast (the grid nodes read once: an ensemble's members)."""
+    from ..hindcast.readers import open_hindcast
+    from ..hindcast.track import sample_along
+
+    key = (
+        tuple(_file_stamp(f) for f in files),
+        study.hindcast.source,
+        study.hindcast.land_search_radius_km,
+    )
+    found = _SEAS.get(key)
+    if found is not None:
+        return found
+    hc = open_hindcast(
+        [str(f) for f in files],
+        source=study.hindcast.source,
+        land_search_radius_km=study.hindcast.land_search_radius_km,
+    )
+
+    def sample(lat, lon, t_s):
+        t = (np.asarray(t_s, dtype=float) * 1e9).astype(np.int64).astype("datetime64[ns]")
+        return sample_along(hc, lat, lon, t)
+
+    if len(_SEAS) >= 8:
+        _CONTEXTS.clear()  # they hold the hindcasts closed here
+        for old, _ in _SEAS.values():
+            old.close()
+        _SEAS.clear()
+    _SEAS[key] = (hc, sample)
+    return hc, sample
+
+
 def _context(study: StudyConfig) -> _Context:
     from ..geodesy import Route
-    from ..hindcast.readers import expand_paths, open_hindcast
-    from ..hindcast.track import sample_along
+    from ..hindcast.readers import expand_paths
 
     files = expand_paths(study.hindcast.files)
     key = (
@@ -86,25 +119,15 @@ def _context(study: StudyConfig) -> _Context:
     if ship.foils is None:
         raise ConfigError(f"{study.ship}: ship '{ship.name}' has no foils to study")
     physics = ShipPhysics.from_ship(ship)
-    hc = open_hindcast(
-        [str(f) for f in files],
-        source=study.hindcast.source,
-        land_search_radius_km=study.hindcast.land_search_radius_km,
-    )
+    hc, sample = _sea(study, files)
     routes_cfg = study_routes(study)
     routes = {}
     for leg in study.routes:
         for d in leg.directions:
             routes[(leg.route, d)] = Route.from_config(routes_cfg[leg.route], d)
 
-    def sample(lat, lon, t_s):
-        t = (np.asarray(t_s, dtype=float) * 1e9).astype(np.int64).astype("datetime64[ns]")
-        return sample_along(hc, lat, lon, t)
-
     ctx = _Context(study, ship, physics, hc, routes, sample)
-    if len(_CONTEXTS) > 8:
-        for old in _CONTEXTS.values():
-            old.hindcast.close()
+    if len(_CONTEXTS) > 32:
         _CONTEXTS.clear()
     _CONTEXTS[key] = ctx
     return ctx

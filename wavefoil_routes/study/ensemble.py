@@ -36,8 +36,10 @@ import dataclasses
 import json
 import os
 import re
+import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any
 
@@ -56,7 +58,7 @@ from ..errors import ConfigError, UserInputError
 from ..registry import THRUST_MODELS
 from ..voyage import statistics as st
 from .plan import _set_dotted, load_study
-from .results import ENSEMBLE_FILE
+from .results import ENSEMBLE_FILE, StudyResults
 
 __all__ = [
     "BAND_COLUMNS",
@@ -128,6 +130,15 @@ def cache_dir() -> Path:
     ``$WAVEFOIL_ROUTES_CACHE``, default ``~/.cache/wavefoil-routes``."""
     env = os.environ.get("WAVEFOIL_ROUTES_CACHE")
     return Path(env) if env else Path.home() / ".cache" / "wavefoil-routes"
+
+
+def tables_cache_dir() -> Path:
+    """Folder of the members' cached tables: ``<cache>/tables/v<TABLES_VERSION>``, so that
+    tables built by code of another physics or file version are never found again (the file
+    name's key covers the ship and the settings, not the code)."""
+    from ..tables.store import TABLES_VERSION
+
+    return cache_dir() / "tables" / f"v{TABLES_VERSION}"
 
 
 @dataclass(frozen=True)
@@ -369,15 +380,31 @@ def _sample_files(synth: Any) -> list[str]:
 
 def _open_tables(ship: ShipConfig, folders: tuple) -> Any:
     """The tables of ``ship`` from the first of ``folders`` holding them (None: shipped), or
-    None."""
+    None. A file in the cache (:func:`tables_cache_dir`) counts only if it was built with the
+    current :data:`~wavefoil_routes.tables.store.TABLES_VERSION`."""
     from ..tables import PerformanceTables
+    from ..tables.store import TABLES_VERSION, tables_version
 
+    cache = tables_cache_dir()
     for folder in folders:
         try:
-            return PerformanceTables.open(ship, folder)
+            found = PerformanceTables.open(ship, folder)
         except ConfigError:
-            pass
+            continue
+        if (
+            folder is not None
+            and Path(folder) == cache
+            and (tables_version(found.attrs) != TABLES_VERSION)
+        ):
+            continue
+        return found
     return None
+
+
+def _table_folders(study: StudyConfig) -> tuple:
+    """Where a member's own tables are looked for: beside the study's, the shipped ones, the
+    cache."""
+    return (study.tables, None, tables_cache_dir())
 
 
 def unprepared(study: StudyConfig, members: list[Member]) -> list[str]:
@@ -385,8 +412,7 @@ def unprepared(study: StudyConfig, members: list[Member]) -> list[str]:
     out = []
     for m in members:
         no_sample = m.synth is not None and not _sample_folder(m.synth).is_dir()
-        folders = (study.tables, None, cache_dir() / "tables")
-        no_tables = m.own_tables and _open_tables(m.ship, folders) is None
+        no_tables = m.own_tables and _open_tables(m.ship, _table_folders(study)) is None
         if no_sample or no_tables:
             out.append(m.name)
     return out
@@ -405,6 +431,16 @@ def _member_study(study: StudyConfig, member: Member) -> StudyConfig:
     return study.model_copy(update=update)
 
 
+def _baseline_tables(study: StudyConfig) -> Any:
+    from ..tables import PerformanceTables
+
+    return PerformanceTables.open(load_ship(study.ship), study.tables)
+
+
+def _tables_source(tables: Any) -> str:
+    return str(getattr(tables, "source", type(tables).__name__))
+
+
 def _member_tables(study: StudyConfig, member: Member, jobs: int) -> Any:
     """The tables a member sails on: the baseline's when its change does not reach them, else
     the member ship's own (found beside the study's, or built once into the cache)."""
@@ -412,12 +448,13 @@ def _member_tables(study: StudyConfig, member: Member, jobs: int) -> Any:
     from ..tables.build import ensure_tables
 
     if not member.own_tables:
-        return PerformanceTables.open(load_ship(study.ship), study.tables)
-    found = _open_tables(member.ship, (study.tables, None, cache_dir() / "tables"))
+        return _baseline_tables(study)
+    found = _open_tables(member.ship, _table_folders(study))
     if found is not None:
         return found
-    folder = cache_dir() / "tables"
-    path, _ = ensure_tables(member.ship, folder, jobs=max(1, jobs), progress=False)
+    path, _ = ensure_tables(
+        member.ship, tables_cache_dir(), jobs=max(1, jobs), progress=False, force=True
+    )
     return PerformanceTables.from_file(path)
 
 
@@ -521,9 +558,10 @@ def run_ensemble(
     UserInputError
         A bad ensemble (one line naming the file, member and key), before any work.
     """
+    from .._version import __version__
     from ..output import check_output_dir
     from .context import check_study
-    from .executor import run_study
+    from .stages import Run, plan_stages, run_stages
 
     if not isinstance(study, StudyConfig):
         study = load_study(study)
@@ -535,38 +573,52 @@ def run_ensemble(
     members = resolve_members(base_study, ens, where)
     if out_dir is not None:
         check_output_dir(out_dir)
-    kw = dict(n_jobs=n_jobs, backend=backend, scheduler=scheduler, chunk_voyages=chunk_voyages,
-              progress=progress)  # fmt: skip
-    prepared = []  # every member's ship, sample and tables, checked, before the first run
+    t_start = time.perf_counter()
+    # every run's ship, sample and tables, checked, before the first voyage
+    base_tables = tables if tables is not None else _baseline_tables(base_study)
+    facts = check_study(base_study, base_tables)
+    runs = [Run(BASELINE_MEMBER, base_study, base_tables)]
     for m in members:
         m_tables = tables if tables is not None else _member_tables(base_study, m, n_jobs)
         m_study = _member_study(base_study, m)
         check_study(m_study, m_tables)
-        prepared.append((m, m_study, m_tables))
-    base = run_study(base_study, tables=tables, **kw)
-    if member_progress is not None:
-        member_progress(BASELINE_MEMBER)
+        runs.append(Run(m.name, m_study, m_tables))
+    plan = plan_stages(runs)
+    got = run_stages(plan, n_jobs=n_jobs, backend=backend, scheduler=scheduler,
+                     chunk_voyages=chunk_voyages, progress=progress,
+                     run_done=member_progress)  # fmt: skip
+    b = got[BASELINE_MEMBER]
+    base = StudyResults(
+        config=base_study.model_dump(mode="json"),
+        voyages=b.voyages,
+        histograms=st.histograms(b.voyages, base_study.histogram_bin_pct),
+        summary=b.summary,
+        convergence=st.convergence(b.voyages),
+        meta={"package_version": __version__, **facts, "n_draws": b.n_draws,
+              "n_voyage_steps": b.n_steps, "n_jobs": n_jobs, "backend": backend},
+    )  # fmt: skip
     one = {study.thrust_models[0]: study.thrust_models[0]}
-    rows = [_member_rows(BASELINE_MEMBER, {}, one, base, base, study.seed)]
-    facts = []
-    for m, m_study, m_tables in prepared:
-        res = run_study(m_study, tables=m_tables, **kw)
+    rows = [_member_rows(BASELINE_MEMBER, {}, one, b, b, study.seed)]
+    member_facts = []
+    for m, run in zip(members, runs[1:], strict=True):
+        res = got[m.name]
         thrust_of = {study.thrust_models[0]: m.thrust_model} if m.thrust_model else one
-        rows.append(_member_rows(m.name, m.overrides, thrust_of, res, base, study.seed))
-        facts.append({
+        rows.append(_member_rows(m.name, m.overrides, thrust_of, res, b, study.seed))
+        member_facts.append({
             "name": m.name,
             "overrides": m.overrides,
-            "tables_source": res.meta.get("tables_source"),
-            "hindcast_files": m_study.hindcast.files if m.synth is not None else None,
-            "n_draws": res.meta.get("n_draws"),
+            "tables_source": _tables_source(run.tables),
+            "hindcast_files": run.study.hindcast.files if m.synth is not None else None,
+            "n_draws": res.n_draws,
         })  # fmt: skip
-        if member_progress is not None:
-            member_progress(m.name)
     table = pd.concat(rows, ignore_index=True)
     base.summary = _band(base.summary, table)
     base.ensemble = table
     base.config = study.model_dump(mode="json")
-    base.meta["ensemble"] = {"name": ens.name, "file": where, "members": facts}
+    base.meta["ensemble"] = {"name": ens.name, "file": where, "members": member_facts,
+                             "stages": plan.describe()}  # fmt: skip
+    base.meta["run_seconds"] = round(time.perf_counter() - t_start, 3)
+    base.meta["run_utc"] = datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
     if out_dir is not None:
         base.write(out_dir)
     return base

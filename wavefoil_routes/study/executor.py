@@ -51,8 +51,12 @@ def _run_task(
     slots: np.ndarray,
     tables: Any = None,
     progress: Callable[[int], None] | None = None,
+    variants: list | None = None,
 ) -> UnitResult:
-    """One chunk of (unit, slot) voyages of a study, marched together (runs in a worker)."""
+    """One chunk of (unit, slot) voyages of a study, marched together (runs in a worker).
+
+    ``variants``: the foil variants marched, default :func:`study_variants` (an ensemble's
+    shared march passes the foil ships of all its members)."""
     ctx = _context(study)
     tabs = ctx.tables(tables)
     units = study_units(study)
@@ -65,7 +69,7 @@ def _run_task(
         ctx.physics_for(tabs),
         tabs,
         VoyageRules.from_study(study),
-        study_variants(study),
+        study_variants(study) if variants is None else variants,
         seed=study.seed,
         unit=unit_ids,
         slots=slots,
@@ -79,6 +83,39 @@ def _run_task(
         progress=progress,
     )
     return res
+
+
+def _collect(study: StudyConfig, all_res: UnitResult) -> tuple[pd.DataFrame, pd.DataFrame, int]:
+    """The voyages table, the summary and the number of draws of a study's marched voyages
+    (``all_res``: every unit and slot, the study's variants in :func:`study_variants` order).
+
+    Raises
+    ------
+    ModelError
+        A unit needed more than ``n_voyages * max_attempts_factor`` draws.
+    """
+    frames = []
+    n_aborted: dict[tuple, int] = {}
+    n_draws = 0
+    bound = int(np.floor(study.n_voyages * study.max_attempts_factor))
+    for i, unit in enumerate(study_units(study)):
+        res = all_res.select(i)
+        if res.n_draws > bound:
+            raise ModelError(
+                f"{unit.label}: {res.n_draws} draws for {study.n_voyages} voyages exceed "
+                f"n_voyages x max_attempts_factor = {bound}"
+            )
+        n_draws += res.n_draws
+        df = _voyage_rows(study, unit, res)
+        frames.append(df)
+        for var in study_variants(study):
+            key = (unit.route, unit.direction, unit.brake_power_kw, var.thrust_model)
+            n_aborted[(*key, var.zero_thrust)] = res.n_aborted
+    voyages = pd.concat(frames, ignore_index=True)
+    voyages = voyages.sort_values([*st.KEY_COLUMNS, "voyage"], kind="stable")
+    voyages = voyages.reset_index(drop=True)
+    summary = st.summary(voyages, n_aborted=n_aborted, seed=study.seed)
+    return voyages, summary, n_draws
 
 
 def resolve_jobs(n_jobs: int, n_tasks: int) -> tuple[int, str | None]:
@@ -274,28 +311,7 @@ def run_study(
                 raise
             executor.shutdown(wait=True)
     all_res = UnitResult.concatenate(parts)
-
-    frames = []
-    n_aborted: dict[tuple, int] = {}
-    n_draws = 0
-    bound = int(np.floor(study.n_voyages * study.max_attempts_factor))
-    for i, unit in enumerate(units):
-        res = all_res.select(i)
-        if res.n_draws > bound:
-            raise ModelError(
-                f"{unit.label}: {res.n_draws} draws for {study.n_voyages} voyages exceed "
-                f"n_voyages x max_attempts_factor = {bound}"
-            )
-        n_draws += res.n_draws
-        df = _voyage_rows(study, unit, res)
-        frames.append(df)
-        for var in study_variants(study):
-            key = (unit.route, unit.direction, unit.brake_power_kw, var.thrust_model)
-            n_aborted[(*key, var.zero_thrust)] = res.n_aborted
-    voyages = pd.concat(frames, ignore_index=True)
-    voyages = voyages.sort_values([*st.KEY_COLUMNS, "voyage"], kind="stable")
-    voyages = voyages.reset_index(drop=True)
-    summary = st.summary(voyages, n_aborted=n_aborted, seed=study.seed)
+    voyages, summary, n_draws = _collect(study, all_res)
     meta = {
         "package_version": __version__,
         **facts,

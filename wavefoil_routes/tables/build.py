@@ -41,7 +41,7 @@ from ..errors import UserInputError
 from ..registry import THRUST_MODELS
 from ..seastate.spectrum import pierson_moskowitz, spreading_quadrature
 from .lookup import fold_heading
-from .store import CONVENTIONS, table_path, tables_key, write_atomic
+from .store import CONVENTIONS, TABLES_VERSION, table_path, tables_key, write_atomic
 from .thrust import FoilModelSpec, case_thrust
 from .variables import table_dataset
 
@@ -399,6 +399,7 @@ def build_tables(
             "ship_name": ship.name,
             "ship_config_hash": ship_hash(ship),
             "tables_key": tables_key(ship, settings),
+            "tables_version": TABLES_VERSION,
             "package_version": __version__,
             "seed": int(settings.seed),
             "settings_json": json.dumps(settings.model_dump(mode="json"), sort_keys=True),

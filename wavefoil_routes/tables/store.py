@@ -5,7 +5,8 @@ dims, CF ``long_name`` and ``units``), written by :func:`.variables.table_datase
 
 Global attributes: ``ship_name``, ``ship_config_hash`` (:func:`wavefoil_routes.config.config_hash`),
 ``tables_key`` (hash of the ship's physical config and the table settings: the file is rebuilt
-when, and only when, it changes), ``package_version``, ``seed``, ``settings_json`` (the whole
+when, and only when, it changes), ``tables_version`` (:data:`TABLES_VERSION` of the code that
+built it), ``package_version``, ``seed``, ``settings_json`` (the whole
 :class:`~wavefoil_routes.config.TablesConfig`), ``created_utc``, ``conventions``.
 
 File name: ``<ship name>_<tables_key>.nc``. The package ships the tables of the case vessel in
@@ -26,6 +27,8 @@ from ..errors import ConfigError
 
 __all__ = [
     "SHIPPED_TABLES_DIR",
+    "TABLES_VERSION",
+    "tables_version",
     "CONVENTIONS",
     "tables_key",
     "table_path",
@@ -42,6 +45,15 @@ CONVENTIONS = (
     "Pierson-Moskowitz, long-crested unless settings_json.spreading_s is set)"
 )
 
+#: Version of the physics and the layout of the table files: raise it with every change of the
+#: code that changes a table's numbers or variables (foil models, seakeeping, the build). Built
+#: files record it (``tables_version``); caches of built tables are keyed by it (the ensemble's
+#: member tables, :func:`wavefoil_routes.study.ensemble.tables_cache_dir`), so tables built by
+#: older code are never reused from a cache. Files made before it existed carry none.
+#: History: 1 = the issue-14 foil models (finite-span correction, lifting-line lag of L-B), the
+#: shipped tables of commit 0858ad1.
+TABLES_VERSION = 1
+
 #: Ship-config keys that do not change the physics (excluded from the table key).
 _NON_PHYSICS = ("description", "source")
 
@@ -52,6 +64,16 @@ def tables_key(ship: ShipConfig, settings: TablesConfig | None = None) -> str:
     ship_d = ship.model_dump(mode="json", exclude=set(_NON_PHYSICS))
     text = json.dumps({"ship": ship_d, "tables": settings.model_dump(mode="json")}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def tables_version(attrs: dict) -> int | None:
+    """The :data:`TABLES_VERSION` a table file was built with (its ``tables_version``
+    attribute), or None for a file made before the attribute existed."""
+    value = attrs.get("tables_version")
+    try:
+        return int(value) if value is not None else None
+    except (TypeError, ValueError):
+        return None
 
 
 def table_path(ship: ShipConfig, directory: Path | str, settings: TablesConfig | None = None):

@@ -83,11 +83,15 @@ class FoilVariant:
     """How the ship with foils is modelled: thrust model, and whether the thrust is zeroed.
 
     ``zero_thrust=True`` keeps the motion damping of the foils (``added_resistance_foils_n``)
-    but sets ``T_foils = 0`` (the route study's Table 5).
+    but sets ``T_foils = 0`` (the route study's Table 5). ``tables``: the foil ship's own
+    performance tables (its thrust, added resistance with foils and emergence), when they are
+    not the march's; the ship without foils (its speed and added resistance) always sails on the
+    march's tables, so foil ships of other foils can share its march (an ensemble's members).
     """
 
     thrust_model: str
     zero_thrust: bool = False
+    tables: TableLookup | None = field(default=None, repr=False)
 
 
 class Route(Protocol):

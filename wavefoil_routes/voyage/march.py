@@ -155,6 +155,14 @@ def _speeds(physics: ShipPhysics, prof, p_b, course, ws, wd) -> np.ndarray:
     return np.asarray(v, dtype=float)
 
 
+def _foil_fields(prof, v: np.ndarray, models: Sequence[str]) -> tuple:
+    """The foil ship's table values at the speeds: added resistance with foils, emerged time
+    fraction and the thrust of each model."""
+    d_wave_f = prof.at("added_resistance_foils_n", v)
+    emerged = prof.at("emerged_time_frac", v)
+    return d_wave_f, emerged, {mdl: prof.at("foil_thrust_n", v, mdl) for mdl in models}
+
+
 def march(
     route: Route | Sequence[Route],
     sample: SeaStateSampler,
@@ -190,7 +198,8 @@ def march(
     rules : VoyageRules
         Step, retraction and abort limits.
     variants : sequence of FoilVariant
-        Foil models evaluated on the same voyages (they share the ship without foils).
+        Foil models evaluated on the same voyages (they share the ship without foils); a
+        variant with its own ``tables`` reads its foil ship's values from them.
     route_index : array_like of int, optional
         Route of each voyage, shape (n,), indexing ``route``; default all the first.
     redraw : callable, optional
@@ -218,7 +227,11 @@ def march(
     length = lengths[ridx]
     p_all = np.broadcast_to(np.asarray(brake_power_w, dtype=float), (n,)).copy()
     eta = physics.eta_d * physics.eta_s
-    models = sorted({v.thrust_model for v in variants})
+    models = sorted({v.thrust_model for v in variants if v.tables is None})
+    own = {}  # the foil ships' own tables (variant.tables), each with its thrust models
+    for var in variants:
+        if var.tables is not None:
+            own.setdefault(var.tables, set()).add(var.thrust_model)
     tp_lo, tp_hi = rules.tp_range_s
 
     s = np.zeros(n)
@@ -270,7 +283,7 @@ def march(
         p_b = p_all[idx]
         beta = relative_wave_heading(course, sea["wave_dir_from"])
         ws, wd = sea["wind_speed"], sea["wind_dir_from"]
-        prof = speed_profiles(tables, hs, tp, beta, models)
+        prof = speed_profiles(tables, hs, tp, beta, models or [variants[0].thrust_model])
         v = _speeds(physics, prof, p_b, course, ws, wd)
         bad_v = ~np.isfinite(v) | (v <= 0)
         if bad_v.any():
@@ -294,11 +307,13 @@ def march(
         # exact speed root and free of the root finder's tolerance (so "deploying would not
         # lower the power" is decided on the physics, not on rounding).
         d_wave = prof.at("added_resistance_n", v)
-        d_wave_f = prof.at("added_resistance_foils_n", v)
-        emerged = prof.at("emerged_time_frac", v)
-        thrusts = {mdl: prof.at("foil_thrust_n", v, mdl) for mdl in models}
+        foil = {None: _foil_fields(prof, v, models)}
+        for tabs, own_models in own.items():
+            own_prof = speed_profiles(tabs, hs, tp, beta, sorted(own_models))
+            foil[tabs] = _foil_fields(own_prof, v, sorted(own_models))
         e_nf[idx] += p_b * dt
         for k, var in enumerate(variants):
+            d_wave_f, emerged, thrusts = foil[var.tables]
             thrust = 0.0 if var.zero_thrust else thrusts[var.thrust_model]
             gain = (d_wave - d_wave_f + thrust) * v
             p_dep = np.maximum(p_b - gain / eta, 0.0)

@@ -1,0 +1,409 @@
+"""The shared stages of an ensemble run: which runs share which work, and the shared marches.
+
+A *run* is the baseline study or one member, as a plain study would run it (its own ship file,
+hindcast files, thrust model and tables). A plain run has three stages, and runs whose inputs
+to a stage are equal share it:
+
+1. **sea** -- the hindcast the voyages sail through (files, source, land-search radius) and the
+   track sampling of it: opened once per process, the grid nodes read once
+   (:func:`.context._sea`), for every run with the same hindcast;
+2. **march** -- the ship without foils sailing the study's voyages at its constant brake power:
+   its speed, position, sea states, aborts and redraws. Its inputs are the sea, the study's
+   voyages and rules, the ship's calm-water, wind and propulsion models (the ship config less
+   its foils) and the tables' added resistance without foils on their grid. Runs with equal
+   inputs share one march; the ship with foils sails at the same speed, so each run's foil
+   ship only adds its own look-up and power (a :class:`~wavefoil_routes.voyage.FoilVariant`
+   with its own tables);
+3. **foil ship** -- its tables and thrust models: runs with an equal foil ship in the same march
+   (identical overrides) share its numbers.
+
+:func:`plan_stages` groups the runs by these keys (:func:`sea_key`, :func:`march_key`,
+:func:`foil_key`), computed from the data the stage reads (config dumps, file stamps, table
+arrays): equal keys mean equal inputs, so every run's results are bit for bit those of its
+plain run. :func:`run_stages` runs the tasks of all marches in one pool of worker processes and
+returns each run's voyages, summary and draws.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..config import StudyConfig, load_ship
+from ..voyage.simulate import FoilVariant, UnitResult
+from .plan import MAX_CHUNK_VOYAGES, MIN_CHUNK_VOYAGES, _chunks, study_units, study_variants
+
+__all__ = [
+    "Run",
+    "FoilShip",
+    "March",
+    "StagePlan",
+    "sea_key",
+    "march_key",
+    "foil_key",
+    "plan_stages",
+    "run_stages",
+]
+
+#: Study keys that are not inputs of the march of the ship without foils (the ship file enters
+#: through its config less the foils, the tables through their no-foil values).
+_NOT_MARCH_KEYS = ("name", "ship", "tables", "thrust_models", "zero_thrust_variant", "ensemble",
+                   "fuel", "histogram_bin_pct")  # fmt: skip
+
+#: Ship-config keys that are not inputs of the ship without foils (``ShipPhysics.from_ship``).
+_NOT_NO_FOIL_SHIP_KEYS = ("name", "description", "source", "foils")
+
+
+def _digest(obj: Any) -> str:
+    text = json.dumps(obj, sort_keys=True, default=str)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def _array_digest(*arrays: np.ndarray) -> str:
+    h = hashlib.sha256()
+    for a in arrays:
+        a = np.ascontiguousarray(a)
+        h.update(str((a.dtype.str, a.shape)).encode())
+        h.update(a.tobytes())
+    return h.hexdigest()[:16]
+
+
+def _hindcast_files(study: StudyConfig) -> list[tuple[str, int, int]]:
+    from ..hindcast.readers import expand_paths
+
+    out = []
+    for f in expand_paths(study.hindcast.files):
+        st = Path(f).stat()
+        out.append((str(Path(f).resolve()), st.st_size, st.st_mtime_ns))
+    return out
+
+
+def sea_key(study: StudyConfig) -> str:
+    """Key of the sea stage: the hindcast files (path, size, time stamp), source and
+    land-search radius."""
+    hc = study.hindcast.model_dump(mode="json")
+    hc["files"] = _hindcast_files(study)
+    return _digest(hc)
+
+
+def _no_foil_tables(tables: Any) -> str:
+    """What the ship without foils reads from the tables: the grid and the added resistance
+    without foils (and hence the speed range that bounds its speed search)."""
+    from ..tables.variables import PER_HS2
+
+    ds = getattr(tables, "ds", None)
+    if ds is None:  # tables without a dataset: only themselves are equal to themselves
+        return f"object-{id(tables)}"
+    coords = [ds[c].values.astype(float) for c in ("hs_m", "tp_s", "heading_deg", "speed_kn")]
+    return _array_digest(*coords, ds[PER_HS2["added_resistance_n"]].values.astype(float))
+
+
+def _tables_id(tables: Any) -> str:
+    """The tables themselves: their file, or the object."""
+    source = getattr(tables, "source", None)
+    if source and Path(str(source)).is_file():
+        return str(Path(str(source)).resolve())
+    return f"object-{id(tables)}"
+
+
+def march_key(study: StudyConfig, tables: Any) -> str:
+    """Key of the march stage: the sea, the study's voyages and rules, the ship without foils
+    and the tables' values for it."""
+    data = study.model_dump(mode="json")
+    for k in _NOT_MARCH_KEYS:
+        data.pop(k, None)
+    ship = load_ship(study.ship).model_dump(mode="json")
+    for k in _NOT_NO_FOIL_SHIP_KEYS:
+        ship.pop(k, None)
+    return _digest([sea_key(study), data, ship, _no_foil_tables(tables)])
+
+
+def foil_key(study: StudyConfig, tables: Any) -> str:
+    """Key of the foil-ship stage: the march, the foil ship (ship config with its foils), its
+    tables and its foil variants."""
+    ship = load_ship(study.ship).model_dump(mode="json")
+    ship.pop("name", None)
+    variants = [(v.thrust_model, v.zero_thrust) for v in study_variants(study)]
+    return _digest([march_key(study, tables), ship, _tables_id(tables), variants,
+                    study.fuel.model_dump(mode="json")])  # fmt: skip
+
+
+@dataclass(frozen=True)
+class Run:
+    """One run of an ensemble: the plain study of the baseline or of a member, and its tables."""
+
+    name: str
+    study: StudyConfig
+    tables: Any
+
+
+@dataclass
+class FoilShip:
+    """A foil ship of a march: the run whose study gives its variants, its tables (None: the
+    march's), and the runs that share it."""
+
+    key: str
+    study: StudyConfig
+    tables: Any
+    runs: list[str] = field(default_factory=list)
+
+    @property
+    def n_variants(self) -> int:
+        return len(study_variants(self.study))
+
+
+@dataclass
+class March:
+    """Runs sharing one march of the ship without foils: the lead run's study and tables march
+    it, every foil ship adds its variants."""
+
+    key: str
+    sea: str
+    lead: Run
+    foil_ships: list[FoilShip] = field(default_factory=list)
+
+    def variants(self) -> list[FoilVariant]:
+        """The foil variants of the march: the foil ships' in order, each with its own tables
+        where they are not the lead's."""
+        out = []
+        for f in self.foil_ships:
+            for v in study_variants(f.study):
+                out.append(dataclasses.replace(v, tables=f.tables))
+        return out
+
+    def rows(self) -> list[slice]:
+        """The variant rows of each foil ship in the march's results."""
+        out, a = [], 0
+        for f in self.foil_ships:
+            out.append(slice(a, a + f.n_variants))
+            a += f.n_variants
+        return out
+
+    @property
+    def runs(self) -> list[str]:
+        return [r for f in self.foil_ships for r in f.runs]
+
+
+@dataclass
+class StagePlan:
+    """The runs of an ensemble and the shared stages they are grouped into."""
+
+    runs: list[Run]
+    marches: list[March]
+
+    @property
+    def seas(self) -> list[str]:
+        """The distinct sea stages, in order of first use."""
+        return list(dict.fromkeys(m.sea for m in self.marches))
+
+    def foil_ship_of(self, name: str) -> tuple[March, FoilShip, slice]:
+        """The march, foil ship and variant rows of a run."""
+        for m in self.marches:
+            for f, rows in zip(m.foil_ships, m.rows(), strict=True):
+                if name in f.runs:
+                    return m, f, rows
+        raise KeyError(name)
+
+    def describe(self) -> dict[str, Any]:
+        """The stages as plain data (recorded in the output metadata)."""
+        return {
+            "n_runs": len(self.runs),
+            "n_seas": len(self.seas),
+            "n_marches": len(self.marches),
+            "n_foil_ships": sum(len(m.foil_ships) for m in self.marches),
+            "marches": [[f.runs for f in m.foil_ships] for m in self.marches],
+        }
+
+
+def plan_stages(runs: list[Run]) -> StagePlan:
+    """Group runs into shared stages (the first run of a march leads it).
+
+    Two runs share a march when :func:`march_key` is equal, and a foil ship when
+    :func:`foil_key` is equal too. A foil ship on the lead's tables marches without tables of
+    its own (its look-ups are the lead's).
+    """
+    marches: dict[str, March] = {}
+    for run in runs:
+        mk = march_key(run.study, run.tables)
+        m = marches.get(mk)
+        if m is None:
+            m = marches[mk] = March(mk, sea_key(run.study), run)
+        fk = foil_key(run.study, run.tables)
+        f = next((f for f in m.foil_ships if f.key == fk), None)
+        if f is None:
+            same = _tables_id(run.tables) == _tables_id(m.lead.tables)
+            f = FoilShip(fk, run.study, None if same else run.tables)
+            m.foil_ships.append(f)
+        f.runs.append(run.name)
+    return StagePlan(list(runs), list(marches.values()))
+
+
+# --------------------------------------------------------------------------------------------
+# Running the marches of a plan
+# --------------------------------------------------------------------------------------------
+
+
+def _march_task(
+    march: March, unit_ids: np.ndarray, slots: np.ndarray, progress: Callable | None = None
+) -> UnitResult:
+    """One chunk of (unit, slot) voyages of a shared march (runs in a worker)."""
+    from .executor import _run_task
+
+    lead = march.lead
+    return _run_task(lead.study, unit_ids, slots, lead.tables, progress, march.variants())
+
+
+def _tasks(plan: StagePlan, n_workers: int, chunk_voyages: int | None) -> list[tuple]:
+    out = []
+    for i, m in enumerate(plan.marches):
+        study = m.lead.study
+        n_units = len(study_units(study))
+        total = n_units * study.n_voyages
+        even = min(MAX_CHUNK_VOYAGES, max(MIN_CHUNK_VOYAGES, -(-total // n_workers)))
+        size = chunk_voyages or even  # as run_study cuts a study (results do not depend on it)
+        out += [(i, u, s) for u, s in _chunks(n_units, study.n_voyages, size)]
+    return out
+
+
+def _run_local(plan, tasks, n_workers, progress, done) -> list[UnitResult]:
+    """The tasks in this process and ``n_workers - 1`` worker processes (one pool for all)."""
+    from concurrent.futures import as_completed
+
+    from .executor import _executor
+
+    out: list[Any] = [None] * len(tasks)
+
+    def finish(i: int, res: UnitResult) -> None:
+        out[i] = res
+        done(i, res)
+
+    if n_workers == 1:
+        for i, (mi, u, s) in enumerate(tasks):
+            finish(i, _march_task(plan.marches[mi], u, s, progress))
+        return out
+    executor = _executor(n_workers - 1)
+    try:
+        futures = {
+            executor.submit(_march_task, plan.marches[mi], u, s): i
+            for i, (mi, u, s) in enumerate(tasks)
+            if i % n_workers
+        }
+
+        def collect(f) -> None:
+            i = futures.pop(f)
+            res = f.result()
+            if progress is not None:
+                progress(int(res.slots.size))
+            finish(i, res)
+
+        for i in range(0, len(tasks), n_workers):
+            mi, u, s = tasks[i]
+            finish(i, _march_task(plan.marches[mi], u, s, progress))
+            for f in [f for f in futures if f.done()]:
+                collect(f)
+        for f in as_completed(list(futures)):
+            collect(f)
+    except BaseException:
+        executor.shutdown(wait=False, kill_workers=True)
+        raise
+    executor.shutdown(wait=True)
+    return out
+
+
+def _run_dask(plan, tasks, n_jobs, scheduler, progress, done) -> list[UnitResult]:
+    import joblib
+
+    from .._cluster import dask_client
+
+    calls = (joblib.delayed(_march_task)(plan.marches[mi], u, s) for mi, u, s in tasks)
+    out = []
+    with (
+        dask_client(scheduler, 10.0),
+        joblib.parallel_config(backend="dask", n_jobs=-1 if n_jobs < 1 else n_jobs),
+    ):
+        for i, r in enumerate(joblib.Parallel(return_as="generator")(calls)):
+            if progress is not None:
+                progress(int(r.slots.size))
+            out.append(r)
+            done(i, r)
+    return out
+
+
+def _rows_of(res: UnitResult, rows: slice) -> UnitResult:
+    """A march's results with only one foil ship's variant rows."""
+    return dataclasses.replace(
+        res,
+        energy_foils_j=res.energy_foils_j[rows],
+        retracted_s=res.retracted_s[rows],
+        emerged_s=res.emerged_s[rows],
+    )
+
+
+@dataclass
+class RunResult:
+    """What a run's march gives: its voyages table, summary, draws, and the voyage steps of
+    its (shared) march."""
+
+    voyages: Any
+    summary: Any
+    n_draws: int
+    n_steps: int
+
+
+def run_stages(
+    plan: StagePlan,
+    *,
+    n_jobs: int = 1,
+    backend: str = "loky",
+    scheduler: str | None = None,
+    chunk_voyages: int | None = None,
+    progress: Callable[[int], None] | None = None,
+    run_done: Callable[[str], None] | None = None,
+) -> dict[str, RunResult]:
+    """Run every march of a plan (one pool of processes for all) and collect each run's tables.
+
+    Returns
+    -------
+    dict
+        Run name -> :class:`RunResult`, bit for bit the tables of its plain run.
+    """
+    from .executor import _collect, resolve_jobs
+
+    n_units = len(study_units(plan.runs[0].study))
+    total = n_units * plan.runs[0].study.n_voyages
+    n_workers, _ = resolve_jobs(n_jobs, total)
+    if backend == "dask":
+        n_workers = n_jobs if n_jobs > 0 else n_workers
+    tasks = _tasks(plan, n_workers, chunk_voyages)
+    left = {i: sum(1 for t in tasks if t[0] == i) for i in range(len(plan.marches))}
+    parts: dict[int, list] = {i: [] for i in left}
+    out: dict[str, RunResult] = {}
+
+    def done(i: int, res: UnitResult) -> None:
+        mi = tasks[i][0]
+        parts[mi].append(res)
+        left[mi] -= 1
+        if left[mi]:
+            return
+        march = plan.marches[mi]
+        joined = UnitResult.concatenate(parts.pop(mi))
+        for f, rows in zip(march.foil_ships, march.rows(), strict=True):
+            voyages, summary, n_draws = _collect(f.study, _rows_of(joined, rows))
+            for name in f.runs:
+                out[name] = RunResult(voyages, summary, n_draws, joined.n_steps)
+                if run_done is not None:
+                    run_done(name)
+
+    if backend == "dask":
+        _run_dask(plan, tasks, n_jobs, scheduler, progress, done)
+    else:
+        n_workers, _ = resolve_jobs(n_jobs, len(tasks))
+        _run_local(plan, tasks, n_workers, progress, done)
+    return out

@@ -463,12 +463,22 @@ def _member_tables(study: StudyConfig, member: Member, jobs: int) -> Any:
 # --------------------------------------------------------------------------------------------
 
 
-def _paired_delta(base: pd.DataFrame, other: pd.DataFrame, seed: list[int]) -> tuple:
+def _cells(voyages: pd.DataFrame) -> dict[tuple, tuple[np.ndarray, np.ndarray]]:
+    """Voyage slots and savings of every cell of a voyages table, by cell key."""
+    return {
+        k: (g["voyage"].to_numpy(), g["saving_pct"].to_numpy(dtype=float))
+        for k, g in voyages.groupby(st.KEY_COLUMNS, sort=False)
+    }
+
+
+def _paired_delta(base: tuple, other: tuple, seed: list[int]) -> tuple:
     """Mean of the voyage-by-voyage change of saving (paired on the voyage slot) and its
     percentile-bootstrap 95 % interval. [percentage points]"""
-    b = base.set_index("voyage")["saving_pct"]
-    o = other.set_index("voyage")["saving_pct"]
-    d = (o - b.reindex(o.index)).to_numpy(dtype=float)
+    (bv, bx), (ov, ox) = base, other
+    if np.array_equal(bv, ov):
+        d = ox - bx
+    else:
+        d = ox - pd.Series(bx, index=bv).reindex(ov).to_numpy(dtype=float)
     lo, hi = st.bootstrap_mean_ci(d, seed)
     return float(d.mean()), lo, hi
 
@@ -478,23 +488,22 @@ def _member_rows(
     overrides: dict[str, Any],
     thrust_of: dict[str, str],
     res: Any,
-    base: Any,
+    base_cells: dict[tuple, tuple],
     seed: int,
 ) -> pd.DataFrame:
-    """The ensemble rows of one member (``res``) against the baseline (``base``)."""
+    """The ensemble rows of one member (``res``) against the baseline (``base_cells``, its
+    :func:`_cells`)."""
     back = {v: k for k, v in thrust_of.items()}
     s = res.summary.copy()
     s["member_thrust_model"] = s["thrust_model"]
     s["thrust_model"] = s["thrust_model"].map(lambda m: back.get(m, m))
-    groups = {k: g for k, g in res.voyages.groupby(st.KEY_COLUMNS, sort=False)}
-    base_groups = {k: g for k, g in base.voyages.groupby(st.KEY_COLUMNS, sort=False)}
+    cells = _cells(res.voyages)
     deltas = []
-    for _, row in s.iterrows():
-        mkey = (*[row[c] for c in st.KEY_COLUMNS[:3]], row["member_thrust_model"],
-                row["zero_thrust"])  # fmt: skip
-        bkey = tuple(row[c] for c in st.KEY_COLUMNS)
+    for row in s.itertuples(index=False):
+        bkey = tuple(getattr(row, c) for c in st.KEY_COLUMNS)
+        mkey = (*bkey[:3], row.member_thrust_model, row.zero_thrust)
         cell_seed = st._cell_seed(seed, ("ensemble delta", *bkey))  # alike for every member
-        deltas.append(_paired_delta(base_groups[bkey], groups[mkey], cell_seed))
+        deltas.append(_paired_delta(base_cells[bkey], cells[mkey], cell_seed))
     d = np.array(deltas, dtype=float).reshape(-1, 3)
     s["delta_mean_saving_pct"], s["delta_ci95_low_pct"], s["delta_ci95_high_pct"] = d.T
     s.insert(0, "overrides", json.dumps(overrides, sort_keys=True))
@@ -598,12 +607,13 @@ def run_ensemble(
               "n_voyage_steps": b.n_steps, "n_jobs": n_jobs, "backend": backend},
     )  # fmt: skip
     one = {study.thrust_models[0]: study.thrust_models[0]}
-    rows = [_member_rows(BASELINE_MEMBER, {}, one, b, b, study.seed)]
+    base_cells = _cells(b.voyages)
+    rows = [_member_rows(BASELINE_MEMBER, {}, one, b, base_cells, study.seed)]
     member_facts = []
     for m, run in zip(members, runs[1:], strict=True):
         res = got[m.name]
         thrust_of = {study.thrust_models[0]: m.thrust_model} if m.thrust_model else one
-        rows.append(_member_rows(m.name, m.overrides, thrust_of, res, b, study.seed))
+        rows.append(_member_rows(m.name, m.overrides, thrust_of, res, base_cells, study.seed))
         member_facts.append({
             "name": m.name,
             "overrides": m.overrides,

@@ -272,58 +272,41 @@ def _tasks(plan: StagePlan, n_workers: int, chunk_voyages: int | None) -> list[t
     return out
 
 
-def _run_local(plan, tasks, n_workers, progress, done) -> list[UnitResult]:
-    """The tasks in this process and ``n_workers - 1`` worker processes (one pool for all)."""
+def _run_local(plan, tasks, n_workers, progress, done) -> None:
+    """The tasks in this process (``n_workers`` 1), or in a pool of ``n_workers`` worker
+    processes for all marches, taken as they come free; this process collects each march's
+    tables (:func:`run_stages`'s ``done``) while the workers march the next."""
     from concurrent.futures import as_completed
 
     from .executor import _executor
 
-    out: list[Any] = [None] * len(tasks)
-
-    def finish(i: int, res: UnitResult) -> None:
-        out[i] = res
-        done(i, res)
-
     if n_workers == 1:
         for i, (mi, u, s) in enumerate(tasks):
-            finish(i, _march_task(plan.marches[mi], u, s, progress))
-        return out
-    executor = _executor(n_workers - 1)
+            done(i, _march_task(plan.marches[mi], u, s, progress))
+        return
+    executor = _executor(n_workers)
     try:
         futures = {
             executor.submit(_march_task, plan.marches[mi], u, s): i
             for i, (mi, u, s) in enumerate(tasks)
-            if i % n_workers
         }
-
-        def collect(f) -> None:
-            i = futures.pop(f)
-            res = f.result()
+        for f in as_completed(list(futures)):
+            res = f.result()  # raises a worker's failure here
             if progress is not None:
                 progress(int(res.slots.size))
-            finish(i, res)
-
-        for i in range(0, len(tasks), n_workers):
-            mi, u, s = tasks[i]
-            finish(i, _march_task(plan.marches[mi], u, s, progress))
-            for f in [f for f in futures if f.done()]:
-                collect(f)
-        for f in as_completed(list(futures)):
-            collect(f)
-    except BaseException:
+            done(futures[f], res)
+    except BaseException:  # an error or Ctrl-C: stop the workers now
         executor.shutdown(wait=False, kill_workers=True)
         raise
     executor.shutdown(wait=True)
-    return out
 
 
-def _run_dask(plan, tasks, n_jobs, scheduler, progress, done) -> list[UnitResult]:
+def _run_dask(plan, tasks, n_jobs, scheduler, progress, done) -> None:
     import joblib
 
     from .._cluster import dask_client
 
     calls = (joblib.delayed(_march_task)(plan.marches[mi], u, s) for mi, u, s in tasks)
-    out = []
     with (
         dask_client(scheduler, 10.0),
         joblib.parallel_config(backend="dask", n_jobs=-1 if n_jobs < 1 else n_jobs),
@@ -331,9 +314,7 @@ def _run_dask(plan, tasks, n_jobs, scheduler, progress, done) -> list[UnitResult
         for i, r in enumerate(joblib.Parallel(return_as="generator")(calls)):
             if progress is not None:
                 progress(int(r.slots.size))
-            out.append(r)
             done(i, r)
-    return out
 
 
 def _rows_of(res: UnitResult, rows: slice) -> UnitResult:

@@ -43,8 +43,10 @@ lint: $(TESTSTAMP)
 	$(BIN)/ruff check wavefoil_routes tests bench
 	$(BIN)/ruff format --check wavefoil_routes tests bench
 
+# docs/validation.md: the paper study and, on the same voyages, the default ensemble (Table 4
+# with the band); the first run builds three members' tables into ~/.cache/wavefoil-routes.
 report: $(STAMP)
-	$(BIN)/python docs/make_report.py
+	$(BIN)/python docs/make_report.py --ensemble configs/ensemble_default.yaml
 
 clean:
 	rm -rf $(VENV) results build *.egg-info

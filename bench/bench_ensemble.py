@@ -3,14 +3,20 @@
 
 The members' performance tables and hindcast samples must be built beforehand (a first run of
 the ensemble makes them, into ``$WAVEFOIL_ROUTES_CACHE``); their making is not timed here, and
-without them the figure is NaN with a note. Figures:
+without them the figure is NaN with a note. One run of this module times the plain study and
+then the ensemble in the same process, so their ratio is a same-run figure; it runs once per
+``bench/run.py`` call (:data:`MAX_REPEAT`), as the ensemble alone takes several study times.
+Figures:
 
 * ``ensemble_paper_s`` -- wall time of ``run_ensemble`` (baseline and every member) [s];
 * ``ensemble_paper_members`` -- members besides the baseline;
-* ``ensemble_paper_study_s`` -- wall time of the plain study in the same process [s];
-* ``ensemble_paper_ratio`` -- the first over the last.
+* ``ensemble_paper_marches`` -- marches of the ship without foils the runs share
+  (:mod:`wavefoil_routes.study.stages`): the members that change neither the hindcast nor the
+  ship without foils sail in the baseline's march;
+* ``ensemble_paper_study_s`` -- wall time of the plain study, just before [s];
+* ``ensemble_vs_single_ratio`` -- the first over the last [-].
 
-Target (issue 15): at most 4x the single study on 2 cores.
+Target (issue 15): ``ensemble_vs_single_ratio`` at most 4 on 2 cores.
 """
 
 from __future__ import annotations
@@ -19,6 +25,10 @@ import time
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
+
+#: Runs of this module per bench call at most (bench/run.py): one run is a study and an
+#: ensemble of about six study times.
+MAX_REPEAT = 1
 
 
 def run() -> dict[str, float | int | str]:
@@ -36,17 +46,19 @@ def run() -> dict[str, float | int | str]:
             "ensemble_paper_note": f"tables or samples not built for {', '.join(missing)}; run "
             "the ensemble once (wavefoil-routes run ... --ensemble configs/ensemble_default.yaml)",
         }
+    run_study(study, n_jobs=2)  # warm: compiled kernels, hindcast files in the page cache
     t0 = time.perf_counter()
     run_study(study, n_jobs=2)
     single = time.perf_counter() - t0
     t0 = time.perf_counter()
-    run_ensemble(study, ens, n_jobs=2)
+    res = run_ensemble(study, ens, n_jobs=2)
     elapsed = time.perf_counter() - t0
     return {
         "ensemble_paper_s": round(elapsed, 2),
         "ensemble_paper_members": len(members),
+        "ensemble_paper_marches": int(res.meta["ensemble"]["stages"]["n_marches"]),
         "ensemble_paper_study_s": round(single, 2),
-        "ensemble_paper_ratio": round(elapsed / single, 2),
+        "ensemble_vs_single_ratio": round(elapsed / single, 2),
     }
 
 

@@ -1,8 +1,9 @@
 """Run every benchmark module in bench/ and write one flat JSON of figures.
 
 Each ``bench/bench_*.py`` defines ``run() -> dict[str, float | int | str]``. Every module is run
-``--repeat`` times (default 3) and each numeric figure is the median of those runs, so one slow
-run on a shared machine does not set the figure. The figures of all modules are merged into one
+``--repeat`` times (default 3; at most its ``MAX_REPEAT`` if it sets one, for a module whose
+one run takes minutes) and each numeric figure is the median of those runs, so one slow run on
+a shared machine does not set the figure. The figures of all modules are merged into one
 flat dict with the machine noted, and written atomically to ``--out``.
 Benchmarks measure speed; tests never do.
 """
@@ -71,9 +72,10 @@ def main(argv: list[str] | None = None) -> int:
         module = importlib.util.module_from_spec(spec)
         spec.loader.exec_module(module)
         runs = []
-        for i in range(max(1, args.repeat)):
+        repeat = max(1, min(args.repeat, getattr(module, "MAX_REPEAT", args.repeat)))
+        for i in range(repeat):
             t0 = time.perf_counter()
-            print(f"bench {name} run {i + 1}/{args.repeat} ...", file=sys.stderr, flush=True)
+            print(f"bench {name} run {i + 1}/{repeat} ...", file=sys.stderr, flush=True)
             runs.append(module.run())
             print(f"bench {name}: {time.perf_counter() - t0:.1f} s {runs[-1]}", file=sys.stderr)
         figures.update(_median(runs))

@@ -906,6 +906,15 @@ def run_paper_study(n_voyages: int, jobs: int, tables, keep: Path | None):
     return res, failures
 
 
+def run_paper_ensemble(ensemble: Path, n_voyages: int, jobs: int, keep: Path | None):
+    """The paper study (model 2, configs/study_paper.yaml) with an ensemble of model variants,
+    on the shipped tables and the members' own (built once into the cache if missing)."""
+    import wavefoil_routes as wr
+
+    study = wr.override_study(wr.load_study(STUDY_FILE), n_voyages=n_voyages)
+    return wr.run_ensemble(study, ensemble, n_jobs=jobs, out_dir=keep)
+
+
 def section_ensemble_table4(rep: Report, res, paper: dict) -> dict:
     """Table 4 with the band of an ensemble run (baseline [min, max]) beside the paper, and
     which members reach the paper's values."""
@@ -2042,9 +2051,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--tables", type=Path, default=None, help="table file (development)")
     ap.add_argument("--reuse-results", type=Path, default=None, help="study output folder")
     ap.add_argument("--keep-results", type=Path, default=None, help="write the study here")
+    ap.add_argument("--ensemble", type=Path, default=None,
+                    help="ensemble file: runs the paper study (model 2) with it on the same "
+                    "voyages and adds Table 4 with the band (make report: "
+                    "configs/ensemble_default.yaml)")  # fmt: skip
+    ap.add_argument("--keep-ensemble", type=Path, default=None,
+                    help="write the ensemble run (--ensemble) here")  # fmt: skip
     ap.add_argument("--ensemble-results", type=Path, default=None,
                     help="folder of an ensemble run of the paper study (run --ensemble): adds "
-                    "Table 4 with the band")  # fmt: skip
+                    "Table 4 with the band without running it")  # fmt: skip
     args = ap.parse_args(argv)
 
     import wavefoil_routes as wr
@@ -2090,10 +2105,15 @@ def main(argv: Sequence[str] | None = None) -> int:
         body, "Tables 4-8", lambda: section_study_tables(body, res, paper, failures, n_voy)
     )
     facts["study"] = study_out
+    ens_res = None
     if args.ensemble_results is not None:
         ens_res = wr.read_results(args.ensemble_results)
         if ens_res.ensemble is None:
             raise SystemExit(f"{args.ensemble_results}: no ensemble.parquet (run --ensemble)")
+    elif args.ensemble is not None:
+        ens_args = (args.ensemble, args.n_voyages, args.jobs, args.keep_ensemble)
+        ens_res = timed(body, "ensemble", lambda: run_paper_ensemble(*ens_args))
+    if ens_res is not None:
         facts["ensemble"] = timed(
             body, "Table 4 band", lambda: section_ensemble_table4(body, ens_res, paper)
         )

@@ -32,7 +32,9 @@ The package follows the steps of a run:
   :func:`run_study`;
 * :mod:`.results` -- the result tables (:class:`StudyResults`, :func:`read_results`);
 * :mod:`.ensemble` -- ensembles of model variants run beside a study on the same voyages
-  (:func:`run_ensemble`): the band of the saving and the one-at-a-time breakdown.
+  (:func:`run_ensemble`): the band of the saving and the one-at-a-time breakdown;
+* :mod:`.stages` -- the stages an ensemble's runs share (the hindcast's track sampling, the
+  march of the ship without foils, the foil ship) and the one pool of tasks of its marches.
 """
 
 from __future__ import annotations

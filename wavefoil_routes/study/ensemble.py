@@ -17,9 +17,15 @@ An ensemble file (``kind: ensemble``, :class:`~wavefoil_routes.config.EnsembleCo
 Every member sails the same voyages as the baseline: the same seed and random streams, so the
 start times are drawn alike (common random numbers) and the member's change of mean saving is
 measured on paired voyages. A member whose foils or hull change the performance tables uses
-tables built once for its ship config and cached by its table key (:func:`cache_dir`); a member
-that changes only the calm-water resistance, wind or propulsion (:data:`TABLE_NEUTRAL_KEYS`)
-sails on the baseline's tables. A synthesised hindcast sample is cached by its settings.
+tables built once for its ship config and cached by its table key and the tables' version
+(:func:`tables_cache_dir`); a member that changes only the calm-water resistance, wind or
+propulsion (:data:`TABLE_NEUTRAL_KEYS`) sails on the baseline's tables. A synthesised hindcast
+sample is cached by its settings.
+
+The runs (baseline and members) share what they have in common (:mod:`.stages`): members with
+the baseline's hindcast share its track sampling, members that leave the ship without foils as
+it is (thrust model, foils) sail in the baseline's march and add only their foil ship's
+look-ups; every run's tables are bit for bit those of its plain run.
 
 Results (in the study's results folder, beside its four tables):
 
@@ -67,6 +73,7 @@ __all__ = [
     "TABLE_NEUTRAL_KEYS",
     "Member",
     "cache_dir",
+    "tables_cache_dir",
     "ensemble_of",
     "resolve_members",
     "run_ensemble",
@@ -593,10 +600,12 @@ def run_ensemble(
         check_study(m_study, m_tables)
         runs.append(Run(m.name, m_study, m_tables))
     plan = plan_stages(runs)
+    t_marches = time.perf_counter()
     got = run_stages(plan, n_jobs=n_jobs, backend=backend, scheduler=scheduler,
                      chunk_voyages=chunk_voyages, progress=progress,
                      run_done=member_progress)  # fmt: skip
     b = got[BASELINE_MEMBER]
+    t_tables = time.perf_counter()
     base = StudyResults(
         config=base_study.model_dump(mode="json"),
         voyages=b.voyages,
@@ -627,6 +636,12 @@ def run_ensemble(
     base.config = study.model_dump(mode="json")
     base.meta["ensemble"] = {"name": ens.name, "file": where, "members": member_facts,
                              "stages": plan.describe()}  # fmt: skip
+    t_end = time.perf_counter()
+    base.meta["ensemble"]["seconds"] = {  # where the time went
+        "prepare_and_check": round(t_marches - t_start, 2),
+        "marches_and_run_tables": round(t_tables - t_marches, 2),
+        "baseline_tables_and_breakdown": round(t_end - t_tables, 2),
+    }
     base.meta["run_seconds"] = round(time.perf_counter() - t_start, 3)
     base.meta["run_utc"] = datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
     if out_dir is not None:

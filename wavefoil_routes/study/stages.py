@@ -273,28 +273,50 @@ def _tasks(plan: StagePlan, n_workers: int, chunk_voyages: int | None) -> list[t
 
 
 def _run_local(plan, tasks, n_workers, progress, done) -> None:
-    """The tasks in this process (``n_workers`` 1), or in a pool of ``n_workers`` worker
-    processes for all marches, taken as they come free; this process collects each march's
-    tables (:func:`run_stages`'s ``done``) while the workers march the next."""
-    from concurrent.futures import as_completed
+    """The tasks in this process and ``n_workers - 1`` worker processes (one pool for all
+    marches), shared out as they come free: the workers take the tasks from the front of the
+    list, this process, whose hindcasts are open and read from the checks, from the back; it
+    collects each finished march's tables (:func:`run_stages`'s ``done``) between its tasks."""
+    from collections import deque
+    from concurrent.futures import FIRST_COMPLETED, wait
 
     from .executor import _executor
 
+    def local(i: int) -> None:
+        mi, u, s = tasks[i]
+        done(i, _march_task(plan.marches[mi], u, s, progress))
+
+    queue = deque(range(len(tasks)))
     if n_workers == 1:
-        for i, (mi, u, s) in enumerate(tasks):
-            done(i, _march_task(plan.marches[mi], u, s, progress))
+        while queue:
+            local(queue.popleft())
         return
-    executor = _executor(n_workers)
-    try:
-        futures = {
-            executor.submit(_march_task, plan.marches[mi], u, s): i
-            for i, (mi, u, s) in enumerate(tasks)
-        }
-        for f in as_completed(list(futures)):
+    executor = _executor(n_workers - 1)
+    pending: dict = {}
+
+    def feed() -> None:  # every worker busy and one task waiting for it
+        while queue and len(pending) < 2 * (n_workers - 1):
+            i = queue.popleft()
+            mi, u, s = tasks[i]
+            pending[executor.submit(_march_task, plan.marches[mi], u, s)] = i
+
+    def collect(futures) -> None:
+        for f in futures:
+            i = pending.pop(f)
             res = f.result()  # raises a worker's failure here
             if progress is not None:
                 progress(int(res.slots.size))
-            done(futures[f], res)
+            done(i, res)
+
+    try:
+        feed()
+        while queue:
+            local(queue.pop())
+            collect([f for f in pending if f.done()])
+            feed()
+        while pending:
+            finished, _ = wait(list(pending), return_when=FIRST_COMPLETED)
+            collect(finished)
     except BaseException:  # an error or Ctrl-C: stop the workers now
         executor.shutdown(wait=False, kill_workers=True)
         raise

@@ -944,6 +944,25 @@ def section_ensemble_table4(rep: Report, res, paper: dict) -> dict:
         j = powers.index(float(row["brake_power_kw"]))
         if key in ref and row["mean_saving_pct"] >= ref[key][j]:
             reach.append(f"{row['member']} ({key}, {float(row['brake_power_kw']):g} kW)")
+    zero = pivot_cells(s, "mean_saving_pct", powers, zero_thrust=True)
+    # largest member per cell, and what the paper's value asks of the thrust part of the saving
+    best_by: dict[str, int] = {}
+    stacked = []  # paper over the baseline plus every member's gain added (optimistic bound)
+    for (route, direction, p), g in e.groupby(["route", "direction", "brake_power_kw"]):
+        top_m = g.loc[g["mean_saving_pct"].idxmax(), "member"]
+        best_by[top_m] = best_by.get(top_m, 0) + 1
+        key = route_key(route, direction)
+        if key in ref and key in mean:
+            j = powers.index(float(p))
+            bound = mean[key][j] + float(g["delta_mean_saving_pct"].clip(lower=0.0).sum())
+            stacked.append(ref[key][j] / bound if bound > 0 else float("nan"))
+    need = [
+        (ref[k][j] - zero[k][j]) / (mean[k][j] - zero[k][j])
+        for k in mean
+        if k in ref and k in zero
+        for j in range(len(powers))
+        if mean[k][j] - zero[k][j] > 0.1
+    ]
     if reach:
         rep.add("\nMembers reaching the paper's value: " + "; ".join(reach) + ".\n")
     else:
@@ -958,12 +977,33 @@ def section_ensemble_table4(rep: Report, res, paper: dict) -> dict:
             text += (f" (the largest, {fmt(top['mean_saving_pct'])} %, is member "
                      f"'{top['member']}' on {route_key(top['route'], top['direction'])} at "
                      f"{float(top['brake_power_kw']):g} kW)")  # fmt: skip
+        rep.add(text + ".\n")
+    if best_by:
+        most = sorted(best_by.items(), key=lambda kv: -kv[1])
         rep.add(
-            text + ". Each variant moves one modelling choice within its stated range; reaching "
-            "the paper would need a saving several times what any one choice gives, i.e. a mean "
-            "foil thrust (or an added resistance the foils remove) several times ours in the "
-            "same sea states, which none of the ranges covers (sections 3 and 5 discuss the "
-            "causes).\n"
+            "The top of the band is set by "
+            + ", ".join(f"'{m}' in {n} of {sum(best_by.values())} cells" for m, n in most)
+            + ".\n"
+        )
+    if need:
+        text = (
+            "What reaching the paper would require physically: our baseline's saving splits into "
+            "the part with the thrust set to zero (the foils' damping of the motions, Table 5) "
+            "and the thrust part. Keeping our damping part, the paper's mean saving needs a "
+            f"thrust part {min(need):.1f} to {max(need):.1f} times ours in the same cells "
+            f"(median {float(np.median(need)):.1f}), i.e. a mean foil thrust that many times "
+            "larger in the same sea states and headings."
+        )
+        if stacked:
+            text += (
+                " Even the baseline with every member's gain added (an optimistic bound: the "
+                "variants are run one at a time and their effects are not shown to add): the "
+                f"paper's values are {np.nanmin(stacked):.1f} to {np.nanmax(stacked):.1f} times "
+                "that bound."
+            )
+        rep.add(
+            text + " No modelling choice within the ranges of the ensemble closes the gap; "
+            "sections 3 and 5 measure where our thrust falls short of the paper's.\n"
         )
     return {"band": {k: list(zip(lo[k], hi[k], strict=True)) for k in mean}, "reach": reach}
 

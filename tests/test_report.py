@@ -122,11 +122,15 @@ def test_ensemble_table4_band_and_members_reaching_the_paper(mr, paper):
     key = dict(route="A", direction="forward", thrust_model=mr.MODEL_2, zero_thrust=False)
     summ = pd.DataFrame([dict(key, brake_power_kw=p, mean_saving_pct=10.0, n_voyages=50,
                               ensemble_min_saving_pct=5.0, ensemble_max_saving_pct=40.0 + i)
-                         for i, p in enumerate(powers)])  # fmt: skip
+                         for i, p in enumerate(powers)]
+                        + [dict(key, zero_thrust=True, brake_power_kw=p, mean_saving_pct=4.0,
+                                n_voyages=50) for p in powers])  # fmt: skip
     rows = [dict(key, member="baseline", brake_power_kw=p, mean_saving_pct=10.0) for p in powers]
     rows += [dict(key, member="low", brake_power_kw=p, mean_saving_pct=5.0) for p in powers]
     rows += [dict(key, member="high", brake_power_kw=p, mean_saving_pct=40.0 + i)
              for i, p in enumerate(powers)]  # fmt: skip
+    for r in rows:
+        r["delta_mean_saving_pct"] = r["mean_saving_pct"] - 10.0
     rep = SimpleNamespace(parts=[], add=lambda t: rep.parts.append(t))
     res = SimpleNamespace(summary=summ, ensemble=pd.DataFrame(rows))
     out = mr.section_ensemble_table4(rep, res, paper)
@@ -138,3 +142,6 @@ def test_ensemble_table4_band_and_members_reaching_the_paper(mr, paper):
     assert a_fwd.startswith(f"| {name} | 10.0 [5.0, 40.0] | 38 | 10.0 [5.0, 41.0] | 29 |")
     assert out["reach"] == [f"high (A forward, {p:g} kW)" for p in powers]
     assert "low" not in " ".join(out["reach"])
+    # the paper (38, 29, 22, 16 %) less our damping part 4 % over our thrust part 10 - 4 %
+    assert "thrust part 2.0 to 5.7 times ours" in text, text
+    assert "'high' in 4 of 4 cells" in text

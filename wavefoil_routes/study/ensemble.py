@@ -600,10 +600,33 @@ def run_ensemble(
         check_study(m_study, m_tables)
         runs.append(Run(m.name, m_study, m_tables))
     plan = plan_stages(runs)
+    one = {study.thrust_models[0]: study.thrust_models[0]}
+    by_name = {m.name: m for m in members}
+    rows: dict[str, pd.DataFrame] = {}
+    later: list[tuple[str, Any]] = []  # members done before the baseline
+    base_cells: dict = {}
+
+    def run_done(name: str, res: Any) -> None:
+        """A run's ensemble rows as soon as it and the baseline are done (between tasks, while
+        the workers march on)."""
+        if name == BASELINE_MEMBER:
+            base_cells.update(_cells(res.voyages))
+            rows[name] = _member_rows(name, {}, one, res, base_cells, study.seed)
+        else:
+            later.append((name, res))
+        if base_cells:
+            for n, r in later:
+                m = by_name[n]
+                thrust_of = {study.thrust_models[0]: m.thrust_model} if m.thrust_model else one
+                rows[n] = _member_rows(n, m.overrides, thrust_of, r, base_cells, study.seed)
+            later.clear()
+        if member_progress is not None:
+            member_progress(name)
+
     t_marches = time.perf_counter()
     got = run_stages(plan, n_jobs=n_jobs, backend=backend, scheduler=scheduler,
                      chunk_voyages=chunk_voyages, progress=progress,
-                     run_done=member_progress)  # fmt: skip
+                     run_done=run_done)  # fmt: skip
     b = got[BASELINE_MEMBER]
     t_tables = time.perf_counter()
     base = StudyResults(
@@ -615,22 +638,16 @@ def run_ensemble(
         meta={"package_version": __version__, **facts, "n_draws": b.n_draws,
               "n_voyage_steps": b.n_steps, "n_jobs": n_jobs, "backend": backend},
     )  # fmt: skip
-    one = {study.thrust_models[0]: study.thrust_models[0]}
-    base_cells = _cells(b.voyages)
-    rows = [_member_rows(BASELINE_MEMBER, {}, one, b, base_cells, study.seed)]
     member_facts = []
     for m, run in zip(members, runs[1:], strict=True):
-        res = got[m.name]
-        thrust_of = {study.thrust_models[0]: m.thrust_model} if m.thrust_model else one
-        rows.append(_member_rows(m.name, m.overrides, thrust_of, res, base_cells, study.seed))
         member_facts.append({
             "name": m.name,
             "overrides": m.overrides,
             "tables_source": _tables_source(run.tables),
             "hindcast_files": run.study.hindcast.files if m.synth is not None else None,
-            "n_draws": res.n_draws,
+            "n_draws": got[m.name].n_draws,
         })  # fmt: skip
-    table = pd.concat(rows, ignore_index=True)
+    table = pd.concat([rows[r.name] for r in runs], ignore_index=True)
     base.summary = _band(base.summary, table)
     base.ensemble = table
     base.config = study.model_dump(mode="json")

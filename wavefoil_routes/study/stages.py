@@ -368,7 +368,7 @@ def run_stages(
     scheduler: str | None = None,
     chunk_voyages: int | None = None,
     progress: Callable[[int], None] | None = None,
-    run_done: Callable[[str], None] | None = None,
+    run_done: Callable[[str, RunResult], None] | None = None,
 ) -> dict[str, RunResult]:
     """Run every march of a plan (one pool of processes for all) and collect each run's tables.
 
@@ -402,7 +402,7 @@ def run_stages(
             for name in f.runs:
                 out[name] = RunResult(voyages, summary, n_draws, joined.n_steps)
                 if run_done is not None:
-                    run_done(name)
+                    run_done(name, out[name])
 
     if backend == "dask":
         _run_dask(plan, tasks, n_jobs, scheduler, progress, done)

@@ -213,6 +213,9 @@ def test_table_has_provenance_units_and_named_dims(ship, tiny_tables):
     assert ds["added_resistance_per_hs2"].attrs["units"] == "N m-2"
     assert ds.attrs["ship_config_hash"] == config_hash(ship)
     assert ds.attrs["package_version"] == __version__
+    from wavefoil_routes.tables.store import TABLES_VERSION, tables_version
+
+    assert tables_version(ds.attrs) == TABLES_VERSION  # what keys a cache of built tables
     assert ds.attrs["seed"] == 20000101
 
 

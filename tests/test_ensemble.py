@@ -539,3 +539,17 @@ def test_cached_member_tables_of_another_version_are_not_reused(env, tmp_path, m
     )
     E._member_tables(study, member, 1)
     assert len(built) == 3
+
+
+def test_stages_group_the_runs_by_what_they_change(runs):
+    """The plan of shared stages (study/stages.py): the thrust-model member and the root-depth
+    member (own tables, but the same added resistance without foils) sail in the baseline's
+    march; eta_D and the wetted surface change the ship without foils and march alone; two
+    members with identical overrides share one foil ship. One hindcast: one sea."""
+    stages = runs["ens"].summary.attrs["ensemble"]["stages"]
+    assert stages["marches"] == [
+        [["baseline"], ["root-3m"], ["qs"]],
+        [["eta-0.55", "eta-again"]],
+        [["wetted"]],
+    ]
+    assert (stages["n_runs"], stages["n_seas"], stages["n_marches"]) == (6, 1, 3)

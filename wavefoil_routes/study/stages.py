@@ -20,8 +20,10 @@ to a stage are equal share it:
 :func:`plan_stages` groups the runs by these keys (:func:`sea_key`, :func:`march_key`,
 :func:`foil_key`), computed from the data the stage reads (config dumps, file stamps, table
 arrays): equal keys mean equal inputs, so every run's results are bit for bit those of its
-plain run. :func:`run_stages` runs the tasks of all marches in one pool of worker processes and
-returns each run's voyages, summary and draws.
+plain run. :func:`run_stages` runs the tasks of all marches in one pool (this process and
+``n_jobs - 1`` worker processes, or a Dask cluster) and returns each run's voyages, summary and
+draws; a march cut into tasks gives the same results as in one (the random streams are per
+voyage slot, :mod:`wavefoil_routes.voyage.draws`).
 """
 
 from __future__ import annotations

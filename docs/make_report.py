@@ -908,6 +908,15 @@ def run_paper_study(n_voyages: int, jobs: int, tables, keep: Path | None):
     return res, failures
 
 
+def run_paper_ensemble(ensemble: Path, n_voyages: int, jobs: int, keep: Path | None):
+    """The paper study (model 2, configs/study_paper.yaml) with an ensemble of model variants,
+    on the shipped tables and the members' own (built once into the cache if missing)."""
+    import wavefoil_routes as wr
+
+    study = wr.override_study(wr.load_study(STUDY_FILE), n_voyages=n_voyages)
+    return wr.run_ensemble(study, ensemble, n_jobs=jobs, out_dir=keep)
+
+
 def section_ensemble_table4(rep: Report, res, paper: dict) -> dict:
     """Table 4 with the band of an ensemble run (baseline [min, max]) beside the paper, and
     which members reach the paper's values."""
@@ -937,6 +946,25 @@ def section_ensemble_table4(rep: Report, res, paper: dict) -> dict:
         j = powers.index(float(row["brake_power_kw"]))
         if key in ref and row["mean_saving_pct"] >= ref[key][j]:
             reach.append(f"{row['member']} ({key}, {float(row['brake_power_kw']):g} kW)")
+    zero = pivot_cells(s, "mean_saving_pct", powers, zero_thrust=True)
+    # largest member per cell, and what the paper's value asks of the thrust part of the saving
+    best_by: dict[str, int] = {}
+    stacked = []  # paper over the baseline plus every member's gain added (optimistic bound)
+    for (route, direction, p), g in e.groupby(["route", "direction", "brake_power_kw"]):
+        top_m = g.loc[g["mean_saving_pct"].idxmax(), "member"]
+        best_by[top_m] = best_by.get(top_m, 0) + 1
+        key = route_key(route, direction)
+        if key in ref and key in mean:
+            j = powers.index(float(p))
+            bound = mean[key][j] + float(g["delta_mean_saving_pct"].clip(lower=0.0).sum())
+            stacked.append(ref[key][j] / bound if bound > 0 else float("nan"))
+    need = [
+        (ref[k][j] - zero[k][j]) / (mean[k][j] - zero[k][j])
+        for k in mean
+        if k in ref and k in zero
+        for j in range(len(powers))
+        if mean[k][j] - zero[k][j] > 0.1
+    ]
     if reach:
         rep.add("\nMembers reaching the paper's value: " + "; ".join(reach) + ".\n")
     else:
@@ -951,12 +979,33 @@ def section_ensemble_table4(rep: Report, res, paper: dict) -> dict:
             text += (f" (the largest, {fmt(top['mean_saving_pct'])} %, is member "
                      f"'{top['member']}' on {route_key(top['route'], top['direction'])} at "
                      f"{float(top['brake_power_kw']):g} kW)")  # fmt: skip
+        rep.add(text + ".\n")
+    if best_by:
+        most = sorted(best_by.items(), key=lambda kv: -kv[1])
         rep.add(
-            text + ". Each variant moves one modelling choice within its stated range; reaching "
-            "the paper would need a saving several times what any one choice gives, i.e. a mean "
-            "foil thrust (or an added resistance the foils remove) several times ours in the "
-            "same sea states, which none of the ranges covers (sections 3 and 5 discuss the "
-            "causes).\n"
+            "The top of the band is set by "
+            + ", ".join(f"'{m}' in {n} of {sum(best_by.values())} cells" for m, n in most)
+            + ".\n"
+        )
+    if need:
+        text = (
+            "What reaching the paper would require physically: our baseline's saving splits into "
+            "the part with the thrust set to zero (the foils' damping of the motions, Table 5) "
+            "and the thrust part. Keeping our damping part, the paper's mean saving needs a "
+            f"thrust part {min(need):.1f} to {max(need):.1f} times ours in the same cells "
+            f"(median {float(np.median(need)):.1f}), i.e. a mean foil thrust that many times "
+            "larger in the same sea states and headings."
+        )
+        if stacked:
+            text += (
+                " Even the baseline with every member's gain added (an optimistic bound: the "
+                "variants are run one at a time and their effects are not shown to add): the "
+                f"paper's values are {np.nanmin(stacked):.1f} to {np.nanmax(stacked):.1f} times "
+                "that bound."
+            )
+        rep.add(
+            text + " No modelling choice within the ranges of the ensemble closes the gap; "
+            "sections 3 and 5 measure where our thrust falls short of the paper's.\n"
         )
     return {"band": {k: list(zip(lo[k], hi[k], strict=True)) for k in mean}, "reach": reach}
 
@@ -2084,9 +2133,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--tables", type=Path, default=None, help="table file (development)")
     ap.add_argument("--reuse-results", type=Path, default=None, help="study output folder")
     ap.add_argument("--keep-results", type=Path, default=None, help="write the study here")
+    ap.add_argument("--ensemble", type=Path, default=None,
+                    help="ensemble file: runs the paper study (model 2) with it on the same "
+                    "voyages and adds Table 4 with the band (make report: "
+                    "configs/ensemble_default.yaml)")  # fmt: skip
+    ap.add_argument("--keep-ensemble", type=Path, default=None,
+                    help="write the ensemble run (--ensemble) here")  # fmt: skip
     ap.add_argument("--ensemble-results", type=Path, default=None,
                     help="folder of an ensemble run of the paper study (run --ensemble): adds "
-                    "Table 4 with the band")  # fmt: skip
+                    "Table 4 with the band without running it")  # fmt: skip
     args = ap.parse_args(argv)
 
     import wavefoil_routes as wr
@@ -2132,10 +2187,15 @@ def main(argv: Sequence[str] | None = None) -> int:
         body, "Tables 4-8", lambda: section_study_tables(body, res, paper, failures, n_voy)
     )
     facts["study"] = study_out
+    ens_res = None
     if args.ensemble_results is not None:
         ens_res = wr.read_results(args.ensemble_results)
         if ens_res.ensemble is None:
             raise SystemExit(f"{args.ensemble_results}: no ensemble.parquet (run --ensemble)")
+    elif args.ensemble is not None:
+        ens_args = (args.ensemble, args.n_voyages, args.jobs, args.keep_ensemble)
+        ens_res = timed(body, "ensemble", lambda: run_paper_ensemble(*ens_args))
+    if ens_res is not None:
         facts["ensemble"] = timed(
             body, "Table 4 band", lambda: section_ensemble_table4(body, ens_res, paper)
         )

@@ -17,9 +17,15 @@ An ensemble file (``kind: ensemble``, :class:`~wavefoil_routes.config.EnsembleCo
 Every member sails the same voyages as the baseline: the same seed and random streams, so the
 start times are drawn alike (common random numbers) and the member's change of mean saving is
 measured on paired voyages. A member whose foils or hull change the performance tables uses
-tables built once for its ship config and cached by its table key (:func:`cache_dir`); a member
-that changes only the calm-water resistance, wind or propulsion (:data:`TABLE_NEUTRAL_KEYS`)
-sails on the baseline's tables. A synthesised hindcast sample is cached by its settings.
+tables built once for its ship config and cached by its table key and the tables' version
+(:func:`tables_cache_dir`); a member that changes only the calm-water resistance, wind or
+propulsion (:data:`TABLE_NEUTRAL_KEYS`) sails on the baseline's tables. A synthesised hindcast
+sample is cached by its settings.
+
+The runs (baseline and members) share what they have in common (:mod:`.stages`): members with
+the baseline's hindcast share its track sampling, members that leave the ship without foils as
+it is (thrust model, foils) sail in the baseline's march and add only their foil ship's
+look-ups; every run's tables are bit for bit those of its plain run.
 
 Results (in the study's results folder, beside its four tables):
 
@@ -36,8 +42,10 @@ import dataclasses
 import json
 import os
 import re
+import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any
 
@@ -56,7 +64,7 @@ from ..errors import ConfigError, UserInputError
 from ..registry import THRUST_MODELS
 from ..voyage import statistics as st
 from .plan import _set_dotted, load_study
-from .results import ENSEMBLE_FILE
+from .results import ENSEMBLE_FILE, StudyResults
 
 __all__ = [
     "BAND_COLUMNS",
@@ -65,6 +73,7 @@ __all__ = [
     "TABLE_NEUTRAL_KEYS",
     "Member",
     "cache_dir",
+    "tables_cache_dir",
     "ensemble_of",
     "resolve_members",
     "run_ensemble",
@@ -128,6 +137,15 @@ def cache_dir() -> Path:
     ``$WAVEFOIL_ROUTES_CACHE``, default ``~/.cache/wavefoil-routes``."""
     env = os.environ.get("WAVEFOIL_ROUTES_CACHE")
     return Path(env) if env else Path.home() / ".cache" / "wavefoil-routes"
+
+
+def tables_cache_dir() -> Path:
+    """Folder of the members' cached tables: ``<cache>/tables/v<TABLES_VERSION>``, so that
+    tables built by code of another physics or file version are never found again (the file
+    name's key covers the ship and the settings, not the code)."""
+    from ..tables.store import TABLES_VERSION
+
+    return cache_dir() / "tables" / f"v{TABLES_VERSION}"
 
 
 @dataclass(frozen=True)
@@ -369,15 +387,31 @@ def _sample_files(synth: Any) -> list[str]:
 
 def _open_tables(ship: ShipConfig, folders: tuple) -> Any:
     """The tables of ``ship`` from the first of ``folders`` holding them (None: shipped), or
-    None."""
+    None. A file in the cache (:func:`tables_cache_dir`) counts only if it was built with the
+    current :data:`~wavefoil_routes.tables.store.TABLES_VERSION`."""
     from ..tables import PerformanceTables
+    from ..tables.store import TABLES_VERSION, tables_version
 
+    cache = tables_cache_dir()
     for folder in folders:
         try:
-            return PerformanceTables.open(ship, folder)
+            found = PerformanceTables.open(ship, folder)
         except ConfigError:
-            pass
+            continue
+        if (
+            folder is not None
+            and Path(folder) == cache
+            and (tables_version(found.attrs) != TABLES_VERSION)
+        ):
+            continue
+        return found
     return None
+
+
+def _table_folders(study: StudyConfig) -> tuple:
+    """Where a member's own tables are looked for: beside the study's, the shipped ones, the
+    cache."""
+    return (study.tables, None, tables_cache_dir())
 
 
 def unprepared(study: StudyConfig, members: list[Member]) -> list[str]:
@@ -385,8 +419,7 @@ def unprepared(study: StudyConfig, members: list[Member]) -> list[str]:
     out = []
     for m in members:
         no_sample = m.synth is not None and not _sample_folder(m.synth).is_dir()
-        folders = (study.tables, None, cache_dir() / "tables")
-        no_tables = m.own_tables and _open_tables(m.ship, folders) is None
+        no_tables = m.own_tables and _open_tables(m.ship, _table_folders(study)) is None
         if no_sample or no_tables:
             out.append(m.name)
     return out
@@ -405,6 +438,16 @@ def _member_study(study: StudyConfig, member: Member) -> StudyConfig:
     return study.model_copy(update=update)
 
 
+def _baseline_tables(study: StudyConfig) -> Any:
+    from ..tables import PerformanceTables
+
+    return PerformanceTables.open(load_ship(study.ship), study.tables)
+
+
+def _tables_source(tables: Any) -> str:
+    return str(getattr(tables, "source", type(tables).__name__))
+
+
 def _member_tables(study: StudyConfig, member: Member, jobs: int) -> Any:
     """The tables a member sails on: the baseline's when its change does not reach them, else
     the member ship's own (found beside the study's, or built once into the cache)."""
@@ -412,12 +455,13 @@ def _member_tables(study: StudyConfig, member: Member, jobs: int) -> Any:
     from ..tables.build import ensure_tables
 
     if not member.own_tables:
-        return PerformanceTables.open(load_ship(study.ship), study.tables)
-    found = _open_tables(member.ship, (study.tables, None, cache_dir() / "tables"))
+        return _baseline_tables(study)
+    found = _open_tables(member.ship, _table_folders(study))
     if found is not None:
         return found
-    folder = cache_dir() / "tables"
-    path, _ = ensure_tables(member.ship, folder, jobs=max(1, jobs), progress=False)
+    path, _ = ensure_tables(
+        member.ship, tables_cache_dir(), jobs=max(1, jobs), progress=False, force=True
+    )
     return PerformanceTables.from_file(path)
 
 
@@ -426,12 +470,22 @@ def _member_tables(study: StudyConfig, member: Member, jobs: int) -> Any:
 # --------------------------------------------------------------------------------------------
 
 
-def _paired_delta(base: pd.DataFrame, other: pd.DataFrame, seed: list[int]) -> tuple:
+def _cells(voyages: pd.DataFrame) -> dict[tuple, tuple[np.ndarray, np.ndarray]]:
+    """Voyage slots and savings of every cell of a voyages table, by cell key."""
+    return {
+        k: (g["voyage"].to_numpy(), g["saving_pct"].to_numpy(dtype=float))
+        for k, g in voyages.groupby(st.KEY_COLUMNS, sort=False)
+    }
+
+
+def _paired_delta(base: tuple, other: tuple, seed: list[int]) -> tuple:
     """Mean of the voyage-by-voyage change of saving (paired on the voyage slot) and its
     percentile-bootstrap 95 % interval. [percentage points]"""
-    b = base.set_index("voyage")["saving_pct"]
-    o = other.set_index("voyage")["saving_pct"]
-    d = (o - b.reindex(o.index)).to_numpy(dtype=float)
+    (bv, bx), (ov, ox) = base, other
+    if np.array_equal(bv, ov):
+        d = ox - bx
+    else:
+        d = ox - pd.Series(bx, index=bv).reindex(ov).to_numpy(dtype=float)
     lo, hi = st.bootstrap_mean_ci(d, seed)
     return float(d.mean()), lo, hi
 
@@ -441,23 +495,22 @@ def _member_rows(
     overrides: dict[str, Any],
     thrust_of: dict[str, str],
     res: Any,
-    base: Any,
+    base_cells: dict[tuple, tuple],
     seed: int,
 ) -> pd.DataFrame:
-    """The ensemble rows of one member (``res``) against the baseline (``base``)."""
+    """The ensemble rows of one member (``res``) against the baseline (``base_cells``, its
+    :func:`_cells`)."""
     back = {v: k for k, v in thrust_of.items()}
     s = res.summary.copy()
     s["member_thrust_model"] = s["thrust_model"]
     s["thrust_model"] = s["thrust_model"].map(lambda m: back.get(m, m))
-    groups = {k: g for k, g in res.voyages.groupby(st.KEY_COLUMNS, sort=False)}
-    base_groups = {k: g for k, g in base.voyages.groupby(st.KEY_COLUMNS, sort=False)}
+    cells = _cells(res.voyages)
     deltas = []
-    for _, row in s.iterrows():
-        mkey = (*[row[c] for c in st.KEY_COLUMNS[:3]], row["member_thrust_model"],
-                row["zero_thrust"])  # fmt: skip
-        bkey = tuple(row[c] for c in st.KEY_COLUMNS)
+    for row in s.itertuples(index=False):
+        bkey = tuple(getattr(row, c) for c in st.KEY_COLUMNS)
+        mkey = (*bkey[:3], row.member_thrust_model, row.zero_thrust)
         cell_seed = st._cell_seed(seed, ("ensemble delta", *bkey))  # alike for every member
-        deltas.append(_paired_delta(base_groups[bkey], groups[mkey], cell_seed))
+        deltas.append(_paired_delta(base_cells[bkey], cells[mkey], cell_seed))
     d = np.array(deltas, dtype=float).reshape(-1, 3)
     s["delta_mean_saving_pct"], s["delta_ci95_low_pct"], s["delta_ci95_high_pct"] = d.T
     s.insert(0, "overrides", json.dumps(overrides, sort_keys=True))
@@ -521,9 +574,10 @@ def run_ensemble(
     UserInputError
         A bad ensemble (one line naming the file, member and key), before any work.
     """
+    from .._version import __version__
     from ..output import check_output_dir
     from .context import check_study
-    from .executor import run_study
+    from .stages import Run, plan_stages, run_stages
 
     if not isinstance(study, StudyConfig):
         study = load_study(study)
@@ -535,38 +589,78 @@ def run_ensemble(
     members = resolve_members(base_study, ens, where)
     if out_dir is not None:
         check_output_dir(out_dir)
-    kw = dict(n_jobs=n_jobs, backend=backend, scheduler=scheduler, chunk_voyages=chunk_voyages,
-              progress=progress)  # fmt: skip
-    prepared = []  # every member's ship, sample and tables, checked, before the first run
+    t_start = time.perf_counter()
+    # every run's ship, sample and tables, checked, before the first voyage
+    base_tables = tables if tables is not None else _baseline_tables(base_study)
+    facts = check_study(base_study, base_tables)
+    runs = [Run(BASELINE_MEMBER, base_study, base_tables)]
     for m in members:
         m_tables = tables if tables is not None else _member_tables(base_study, m, n_jobs)
         m_study = _member_study(base_study, m)
         check_study(m_study, m_tables)
-        prepared.append((m, m_study, m_tables))
-    base = run_study(base_study, tables=tables, **kw)
-    if member_progress is not None:
-        member_progress(BASELINE_MEMBER)
+        runs.append(Run(m.name, m_study, m_tables))
+    plan = plan_stages(runs)
     one = {study.thrust_models[0]: study.thrust_models[0]}
-    rows = [_member_rows(BASELINE_MEMBER, {}, one, base, base, study.seed)]
-    facts = []
-    for m, m_study, m_tables in prepared:
-        res = run_study(m_study, tables=m_tables, **kw)
-        thrust_of = {study.thrust_models[0]: m.thrust_model} if m.thrust_model else one
-        rows.append(_member_rows(m.name, m.overrides, thrust_of, res, base, study.seed))
-        facts.append({
+    by_name = {m.name: m for m in members}
+    rows: dict[str, pd.DataFrame] = {}
+    later: list[tuple[str, Any]] = []  # members done before the baseline
+    base_cells: dict = {}
+
+    def run_done(name: str, res: Any) -> None:
+        """A run's ensemble rows as soon as it and the baseline are done (between tasks, while
+        the workers march on)."""
+        if name == BASELINE_MEMBER:
+            base_cells.update(_cells(res.voyages))
+            rows[name] = _member_rows(name, {}, one, res, base_cells, study.seed)
+        else:
+            later.append((name, res))
+        if base_cells:
+            for n, r in later:
+                m = by_name[n]
+                thrust_of = {study.thrust_models[0]: m.thrust_model} if m.thrust_model else one
+                rows[n] = _member_rows(n, m.overrides, thrust_of, r, base_cells, study.seed)
+            later.clear()
+        if member_progress is not None:
+            member_progress(name)
+
+    t_marches = time.perf_counter()
+    got = run_stages(plan, n_jobs=n_jobs, backend=backend, scheduler=scheduler,
+                     chunk_voyages=chunk_voyages, progress=progress,
+                     run_done=run_done)  # fmt: skip
+    b = got[BASELINE_MEMBER]
+    t_tables = time.perf_counter()
+    base = StudyResults(
+        config=base_study.model_dump(mode="json"),
+        voyages=b.voyages,
+        histograms=st.histograms(b.voyages, base_study.histogram_bin_pct),
+        summary=b.summary,
+        convergence=st.convergence(b.voyages),
+        meta={"package_version": __version__, **facts, "n_draws": b.n_draws,
+              "n_voyage_steps": b.n_steps, "n_jobs": n_jobs, "backend": backend},
+    )  # fmt: skip
+    member_facts = []
+    for m, run in zip(members, runs[1:], strict=True):
+        member_facts.append({
             "name": m.name,
             "overrides": m.overrides,
-            "tables_source": res.meta.get("tables_source"),
-            "hindcast_files": m_study.hindcast.files if m.synth is not None else None,
-            "n_draws": res.meta.get("n_draws"),
+            "tables_source": _tables_source(run.tables),
+            "hindcast_files": run.study.hindcast.files if m.synth is not None else None,
+            "n_draws": got[m.name].n_draws,
         })  # fmt: skip
-        if member_progress is not None:
-            member_progress(m.name)
-    table = pd.concat(rows, ignore_index=True)
+    table = pd.concat([rows[r.name] for r in runs], ignore_index=True)
     base.summary = _band(base.summary, table)
     base.ensemble = table
     base.config = study.model_dump(mode="json")
-    base.meta["ensemble"] = {"name": ens.name, "file": where, "members": facts}
+    base.meta["ensemble"] = {"name": ens.name, "file": where, "members": member_facts,
+                             "stages": plan.describe()}  # fmt: skip
+    t_end = time.perf_counter()
+    base.meta["ensemble"]["seconds"] = {  # where the time went
+        "prepare_and_check": round(t_marches - t_start, 2),
+        "marches_and_run_tables": round(t_tables - t_marches, 2),
+        "baseline_tables_and_breakdown": round(t_end - t_tables, 2),
+    }
+    base.meta["run_seconds"] = round(time.perf_counter() - t_start, 3)
+    base.meta["run_utc"] = datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
     if out_dir is not None:
         base.write(out_dir)
     return base

@@ -91,3 +91,26 @@ def test_ships_without_a_compiled_model_fall_back(ship):
     res = ship.resistance.model_copy(update={"method": "table"})
     assert ship_kernel(ship.model_copy(update={"resistance": res})) is None
     assert dataclasses.replace(ShipPhysics.from_ship(ship), kernel=None).kernel is None
+
+
+def test_fast_remainder_is_numpys_to_the_bit():
+    """The kernel's ``_mod`` (subtraction within one period instead of ``fmod``) is
+    ``numpy.mod`` bit for bit, signed zeros, period edges, NaN and infinities included."""
+    import numba
+
+    from wavefoil_routes.voyage._march_kernel import _mod
+
+    @numba.njit
+    def many(a, b):
+        out = np.empty(a.size)
+        for i in range(a.size):
+            out[i] = _mod(a[i], b)
+        return out
+
+    b = 2.0 * np.pi
+    edges = [0.0, -0.0, b, -b, 2 * b, -2 * b, np.nextafter(b, 0.0), np.nextafter(2 * b, 0.0),
+             np.nextafter(-b, 0.0), np.nan, np.inf, -np.inf, 1e300, -1e-320, 5e-324]  # fmt: skip
+    a = np.concatenate([np.random.default_rng(0).uniform(-30.0, 30.0, 100_000), edges])
+    with np.errstate(invalid="ignore"):
+        ref = np.mod(a, b)
+    np.testing.assert_array_equal(many(a, b).view(np.int64), ref.view(np.int64))

@@ -149,6 +149,30 @@ def test_speed_profiles_equal_direct_table_lookup():
             np.testing.assert_allclose(prof.at(name, v, m), ref[name], rtol=1e-10, atol=1e-9)
 
 
+def test_at_many_equals_at_field_by_field():
+    """``SpeedProfiles.at_many`` (one compiled pass, two speed nodes per sea state) gives the
+    numbers of ``at`` (all speed nodes, then linear in speed) to the last bit: the same corner
+    sums in the same order. Speeds include the nodes, the ends and beyond them (clipped)."""
+    rng = np.random.default_rng(5)
+    tabs = _random_table(rng)
+    models = ["quasi-static", "leishman-beddoes"]
+    n = 300
+    h, t = rng.uniform(0, 8, n), rng.uniform(3, 22, n)
+    b, v = rng.uniform(-np.pi, 2 * np.pi, n), rng.uniform(-1.0, 19 * KNOT, n)
+    v[:5] = tabs.speed_nodes_m_s
+    h[:4] = tabs.hs_nodes_m
+    prof = tabs.speed_profiles(h, t, b, models)
+    wanted = [("added_resistance_n", None), ("added_resistance_foils_n", None),
+              ("emerged_time_frac", None), ("foil_thrust_n", models[0]),
+              ("foil_thrust_n", models[1])]  # fmt: skip
+    got = prof.at_many(wanted, v)
+    for (name, model), g in zip(wanted, got, strict=True):
+        np.testing.assert_array_equal(g, prof.at(name, v, model))
+    assert prof.at_many([], v) == []
+    with pytest.raises(UserInputError, match="unknown thrust_model 'x'"):
+        prof.at_many([("foil_thrust_n", "x")], v)
+
+
 def test_speed_profiles_reject_what_lookup_rejects():
     """Sea states outside the grid and unknown thrust models: the errors of ``lookup``."""
     tabs = _random_table(np.random.default_rng(1))

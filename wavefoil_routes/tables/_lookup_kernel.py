@@ -11,7 +11,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-__all__ = ["multilinear_corners"]
+__all__ = ["multilinear_corners", "fields_at_speeds"]
 
 
 @numba.njit(cache=True)
@@ -45,4 +45,72 @@ def multilinear_corners(values, strides, index, weight):
                 wgt = wgt * (weight[d, p] if up else 1.0 - weight[d, p])
             for q in range(k):
                 out[p, q] = out[p, q] + wgt * values[flat, q]
+    return out
+
+
+@numba.njit(cache=True)
+def fields_at_speeds(fields, hs_scaled, strides4, strides3, index, weight, hs, speed_nodes, speed):
+    """Several table fields of a batch of sea states, each at one speed per sea state.
+
+    What :meth:`.lookup.SpeedProfiles.at` gives field by field -- the field at the speed nodes
+    (:func:`multilinear_corners` over Hs, Tp and heading, or over Tp and heading times Hs^2 for
+    the per-Hs^2 fields), then linear in speed (``_interp_rows``) -- in one pass, with the
+    corner sums at the two speed nodes around each speed only (each node's sum is the same
+    arithmetic as in :func:`multilinear_corners`, so the values are the same to the last bit).
+
+    Parameters
+    ----------
+    fields : tuple of numpy.ndarray
+        Each field's node values, (Hs x Tp x heading or Tp x heading nodes flattened, speed
+        nodes).
+    hs_scaled : numpy.ndarray of bool
+        Whether each field is stored per unit Hs^2 over (Tp, heading, speed), shape (fields,).
+    strides4, strides3 : numpy.ndarray
+        Flat-index strides of (Hs, Tp, heading) and of (Tp, heading).
+    index, weight : numpy.ndarray
+        Lower node index and upper-node weight of Hs, Tp and heading, shape (3, points).
+    hs : numpy.ndarray
+        Significant wave height of each point, shape (points,). [m]
+    speed_nodes : numpy.ndarray
+        The tables' speed nodes. [m/s]
+    speed : numpy.ndarray
+        One speed per point (clipped to the nodes), shape (points,). [m/s]
+
+    Returns
+    -------
+    numpy.ndarray
+        (fields, points).
+    """
+    nf = len(fields)
+    m = speed.size
+    ns = speed_nodes.size
+    out = np.empty((nf, m))
+    val = np.empty(2)
+    for p in range(m):
+        x = min(max(speed[p], speed_nodes[0]), speed_nodes[ns - 1])
+        i = np.searchsorted(speed_nodes, x, side="right") - 1
+        i = min(max(i, 0), ns - 2)
+        w = (x - speed_nodes[i]) / (speed_nodes[i + 1] - speed_nodes[i])
+        f = 0
+        for values in fields:
+            scaled = hs_scaled[f]
+            first = 1 if scaled else 0  # per-Hs^2 fields are located on (Tp, heading) only
+            n = 3 - first
+            for q in range(2):
+                acc = 0.0
+                for corner in range(1 << n):
+                    flat = 0
+                    wgt = 1.0
+                    for d in range(n):
+                        up = (corner >> d) & 1
+                        a = d + first
+                        st = strides3[d] if scaled else strides4[d]
+                        flat += (index[a, p] + up) * st
+                        wgt = wgt * (weight[a, p] if up else 1.0 - weight[a, p])
+                    acc = acc + wgt * values[flat, i + q]
+                if scaled:
+                    acc = (hs[p] * hs[p]) * acc
+                val[q] = acc
+            out[f, p] = val[0] * (1.0 - w) + val[1] * w
+            f += 1
     return out

@@ -133,6 +133,8 @@ class SpeedProfiles:
         self._hs = hs_m
         self._located = located
         self._at_nodes: dict[tuple[str, str | None], NDArray] = {}
+        self._index: NDArray | None = None
+        self._weight: NDArray | None = None
 
     @property
     def speed_nodes_m_s(self) -> NDArray:
@@ -166,6 +168,51 @@ class SpeedProfiles:
         values = self.at_nodes(name, thrust_model)
         return _interp_rows(self._tables._speed, values, np.asarray(speed_m_s, dtype=float))
 
+    def at_many(
+        self, requests: Sequence[tuple[str, str | None]], speed_m_s: ArrayLike
+    ) -> list[NDArray]:
+        """Several fields at one speed per sea state: ``[at(name, v, model) for name, model in
+        requests]`` with the same numbers, in one compiled pass that interpolates each field at
+        the two speed nodes around each speed only (:func:`._lookup_kernel.fields_at_speeds`).
+        """
+        from ._lookup_kernel import fields_at_speeds
+
+        tabs = self._tables
+        arrays, scaled = [], []
+        for name, model in requests:
+            if name == "foil_thrust_n":
+                tabs._model(model)
+                values, per_hs2 = tabs._thrust[model], False
+            elif name in tabs._per_hs2:
+                values, per_hs2 = tabs._per_hs2[name], True
+            elif name in tabs._kin:
+                values, per_hs2 = tabs._kin[name], False
+            else:
+                raise ConfigError(f"{tabs.source}: the performance table has no '{name}'")
+            arrays.append(values.reshape(-1, values.shape[-1]))
+            scaled.append(per_hs2)
+        if not arrays:
+            return []
+        index, weight = self._located_arrays()
+        speed = np.ascontiguousarray(np.broadcast_to(np.asarray(speed_m_s, float), self._hs.shape))
+        out = fields_at_speeds(
+            tuple(arrays), np.array(scaled), tabs._strides4, tabs._strides3, index, weight,
+            np.ascontiguousarray(self._hs, dtype=float), tabs._speed, speed,
+        )  # fmt: skip
+        return list(out)
+
+    def _located_arrays(self) -> tuple[NDArray, NDArray]:
+        """Lower node index and upper-node weight of (Hs, Tp, heading), shape (3, n) each."""
+        if self._index is None:
+            n = self._hs.size
+            index = np.empty((3, n), dtype=np.int64)
+            weight = np.empty((3, n))
+            for d, (i, w) in enumerate(self._located):
+                index[d] = np.ravel(i)
+                weight[d] = np.ravel(w)
+            self._index, self._weight = index, weight
+        return self._index, self._weight
+
 
 class PerformanceTables:
     """Performance tables of one ship, from a table Dataset (layout in :mod:`.variables`)."""
@@ -197,6 +244,9 @@ class PerformanceTables:
             for k in KINEMATIC
             if k in ds
         }
+        nt, nh = self._tp.size, self._head.size
+        self._strides4 = np.array([nt * nh, nh, 1], dtype=np.int64)  # flat (Hs, Tp, heading)
+        self._strides3 = np.array([nh, 1], dtype=np.int64)  # flat (Tp, heading)
 
     @property
     def hs_nodes_m(self) -> NDArray:

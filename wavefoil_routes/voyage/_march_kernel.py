@@ -74,7 +74,18 @@ def ship_kernel(ship) -> tuple[float, ...] | None:
 
 @numba.njit(cache=True)
 def _mod(a, b):
-    """numpy's floating remainder (the sign of ``b``)."""
+    """numpy's floating remainder (the sign of ``b``), for ``b > 0``.
+
+    Within one period of the range ``[0, b)`` the remainder is the subtraction or addition of
+    ``b`` that numpy's ``fmod`` branch gives (exact, by Sterbenz's lemma, for ``b <= a < 2 b``;
+    ``a + b`` is numpy's own correction for ``-b < a < 0``), without the libm call.
+    """
+    if 0.0 < a < b:  # (0 and -0 take numpy's branch: +0)
+        return a
+    if b <= a < 2.0 * b:
+        return a - b
+    if -b < a < 0.0:
+        return a + b
     m = np.fmod(a, b)
     if m != 0.0:
         if (b < 0.0) != (m < 0.0):

@@ -46,7 +46,8 @@ def draw_start_times(
 
     Start time = window_start + floor(u (window_end - window_start)) whole seconds, with u the
     first uniform of ``numpy.random.default_rng([seed, key, slot, attempt])``. The draw of a slot
-    depends only on those four integers, never on the order or grouping of the calls.
+    depends only on those four integers, never on the order or grouping of the calls. The
+    uniforms are computed in one compiled loop (:mod:`._draws_kernel`), numpy's to the bit.
 
     Parameters
     ----------
@@ -66,14 +67,16 @@ def draw_start_times(
     numpy.ndarray
         Start times, seconds since the Unix epoch, shape of ``slots``. [s]
     """
+    from ._draws_kernel import entropy_words, first_uniforms
+
     slots = np.asarray(slots, dtype=np.int64)
     attempts = np.broadcast_to(np.asarray(attempt, dtype=np.int64), slots.shape)
+    if slots.size and (slots.min() < 0 or attempts.min() < 0):
+        raise ValueError("draw_start_times: slots and attempts must be >= 0")
     span = float(window_end_s) - float(window_start_s)
-    u = np.array(
-        [
-            np.random.default_rng([int(seed), int(key), int(s), int(a)]).random()
-            for s, a in zip(slots.ravel(), attempts.ravel(), strict=True)
-        ]
+    prefix = np.array(entropy_words(seed) + entropy_words(key), dtype=np.uint64)
+    u = first_uniforms(
+        prefix, np.ascontiguousarray(slots.ravel()), np.ascontiguousarray(attempts.ravel())
     ).reshape(slots.shape)
     return float(window_start_s) + np.floor(u * span)
 

@@ -293,10 +293,16 @@ def march(
         # and the thrust. Its power is taken as P_B minus the difference, which is Eq. 1 at the
         # exact speed root and free of the root finder's tolerance (so "deploying would not
         # lower the power" is decided on the physics, not on rounding).
-        d_wave = prof.at("added_resistance_n", v)
-        d_wave_f = prof.at("added_resistance_foils_n", v)
-        emerged = prof.at("emerged_time_frac", v)
-        thrusts = {mdl: prof.at("foil_thrust_n", v, mdl) for mdl in models}
+        wanted = [
+            ("added_resistance_n", None),
+            ("added_resistance_foils_n", None),
+            ("emerged_time_frac", None),
+            *(("foil_thrust_n", mdl) for mdl in models),
+        ]
+        at_many = getattr(prof, "at_many", None)  # all fields in one pass where offered
+        got = at_many(wanted, v) if at_many else [prof.at(k, v, mdl) for k, mdl in wanted]
+        d_wave, d_wave_f, emerged = got[:3]
+        thrusts = dict(zip(models, got[3:], strict=True))
         e_nf[idx] += p_b * dt
         for k, var in enumerate(variants):
             thrust = 0.0 if var.zero_thrust else thrusts[var.thrust_model]

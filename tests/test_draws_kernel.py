@@ -1,0 +1,55 @@
+"""The compiled start-time draws are numpy's ``default_rng([seed, key, slot, attempt]).random()``.
+
+The reference is numpy itself (its SeedSequence and PCG64, numpy/random/bit_generator.pyx and
+_pcg64.pyx): the kernel re-implements their integer arithmetic, so every uniform must be equal,
+not merely close -- including entropy integers of zero, of one 32-bit word and of two or three.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from wavefoil_routes.voyage._draws_kernel import entropy_words, first_uniforms
+from wavefoil_routes.voyage.draws import draw_start_times, stream_key
+
+
+def _numpy(seed, key, slots, attempts):
+    return np.array(
+        [
+            np.random.default_rng([seed, key, int(s), int(a)]).random()
+            for s, a in zip(slots, attempts, strict=True)
+        ]
+    )
+
+
+@pytest.mark.parametrize("seed", [0, 1, 20000101, 2**32 + 5, 2**64 + 9])
+@pytest.mark.parametrize("key", [0, 7, stream_key("A", "forward"), 2**63 + 11])
+def test_first_uniforms_equal_numpy(seed, key):
+    rng = np.random.default_rng(3)
+    slots = np.concatenate([np.arange(20), rng.integers(0, 2**31, 20), [2**32, 2**40 + 1]])
+    slots = slots.astype(np.int64)
+    attempts = rng.integers(0, 12, slots.size).astype(np.int64)
+    attempts[:5] = 0
+    prefix = np.array(entropy_words(seed) + entropy_words(key), dtype=np.uint64)
+    got = first_uniforms(prefix, slots, attempts)
+    np.testing.assert_array_equal(got, _numpy(seed, key, slots, attempts))
+
+
+def test_entropy_words_split_like_seedsequence():
+    assert entropy_words(0) == [0]
+    assert entropy_words(2**32 + 3) == [3, 1]
+    with pytest.raises(ValueError):
+        entropy_words(-1)
+
+
+def test_draw_start_times_independent_of_grouping():
+    key = stream_key("B", "reverse")
+    slots = np.arange(30)
+    attempts = np.arange(30) % 4
+    whole = draw_start_times(11, key, slots, attempts, 0.0, 1e8)
+    parts = [draw_start_times(11, key, slots[i : i + 7], attempts[i : i + 7], 0.0, 1e8)
+             for i in range(0, 30, 7)]  # fmt: skip
+    np.testing.assert_array_equal(whole, np.concatenate(parts))
+    expect = np.floor(_numpy(11, key, slots, attempts) * 1e8)
+    np.testing.assert_array_equal(whole, expect)

@@ -44,3 +44,64 @@ def test_linear_field_is_reproduced_and_invalid_corners_are_flagged():
     np.testing.assert_allclose(out[0][ok], f_exp[ok], rtol=1e-6)
     np.testing.assert_allclose(out[1][ok], (-1.0 + lin_a)[ok], rtol=1e-6, atol=1e-6)
     assert np.all(out[:, ~inside] == 0.0)  # off the grid: all left to the fallback
+
+
+def test_compiled_sampler_equals_numpy_path(tmp_path, monkeypatch):
+    """``sample_along`` through the compiled locate-and-interpolate loop
+    (``_track_kernel.sample_cached``) gives the numpy path's numbers bit for bit: random points
+    on and off a grid with a land patch (nearest-node fallback), at times on and between the
+    time steps, and on grid nodes and cell edges."""
+    import xarray as xr
+
+    from wavefoil_routes.hindcast import open_hindcast, sample_along, track
+
+    lat = np.arange(62.0, 56.9, -0.5)
+    lon = np.arange(340.0, 356.1, 1.0)
+    time = np.arange(
+        np.datetime64("2010-01-01T00", "h"), np.datetime64("2010-01-04T01", "h"),
+        np.timedelta64(3, "h"),
+    ).astype("datetime64[ns]")  # fmt: skip
+    rng = np.random.default_rng(2)
+    shape = (time.size, lat.size, lon.size)
+    hs = rng.uniform(0.5, 6.0, shape)
+    hs[:, 3:5, 4:7] = np.nan  # land
+    hs[5, 8, 10] = np.nan  # one missing value
+    dims = ("time", "latitude", "longitude")
+    data = {
+        "swh": (hs, "m"), "pp1d": (rng.uniform(4, 15, shape), "s"),
+        "mwd": (rng.uniform(0, 360, shape), "Degree true"),
+        "u10": (rng.normal(0, 8, shape), "m s**-1"), "v10": (rng.normal(0, 8, shape), "m s**-1"),
+    }  # fmt: skip
+    ds = xr.Dataset(
+        {k: (dims, v.astype("f4"), {"units": u}) for k, (v, u) in data.items()},
+        coords={"time": time, "latitude": lat, "longitude": lon},
+    )
+    ds.to_netcdf(tmp_path / "h.nc")
+    n = 3000
+    la = rng.uniform(56.0, 62.5, n)
+    lo = rng.uniform(-21.0, -3.5, n)
+    la[:50] = rng.choice(lat, 50)
+    lo[:50] = rng.choice(lon, 50) - 360.0
+    t = time[0] + (rng.uniform(0, 1, n) * (time[-1] - time[0]).astype(np.int64)).astype(
+        "timedelta64[ns]"
+    )
+    t[:100] = rng.choice(time, 100)
+    hc = open_hindcast([str(tmp_path / "h.nc")], land_search_radius_km=200.0)
+    inside = (la >= 57.0) & (la <= 62.0) & (lo >= -20.0) & (lo <= -4.0)
+    track.preload(hc, la[inside], lo[inside])  # the compiled path needs the nodes cached
+    calls = []
+    real = track._sample_cached
+
+    def spy(*a):
+        out = real(*a)
+        calls.append(out is not None)
+        return out
+
+    monkeypatch.setattr(track, "_sample_cached", spy)
+    fast = sample_along(hc, la[inside], lo[inside], t[inside])
+    assert calls and all(calls)  # the compiled path ran for both fields
+    monkeypatch.setattr(track, "_sample_cached", lambda *a: None)
+    slow = sample_along(hc, la[inside], lo[inside], t[inside])
+    for k in slow:
+        np.testing.assert_array_equal(fast[k], slow[k], err_msg=k)
+    assert np.isfinite(slow["hs"]).all()

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-__all__ = ["bilinear_in_time"]
+__all__ = ["bilinear_in_time", "sample_cached"]
 
 
 @numba.njit(cache=True)
@@ -75,3 +75,112 @@ def bilinear_in_time(arrays, it0, it1, wt, col, w_space, inside):
             else:
                 bad1[j] = not ok
     return out, bad0, bad1
+
+
+@numba.njit(cache=True)
+def _cell(axis, x, regular):
+    """``track._cell_index`` of one value: the cell [axis[i], axis[i+1]] holding x, clipped."""
+    n = axis.size
+    if regular:
+        step0 = axis[1] - axis[0]
+        i = int(np.floor((x - axis[0]) / step0))
+        i = min(max(i, 0), n - 2)
+        if x < axis[i]:  # round-off at cell edges, as the numpy guards
+            i = i - 1
+        if x >= axis[min(i + 1, n - 1)]:
+            i = i + 1
+        return min(max(i, 0), n - 2)
+    i = np.searchsorted(axis, x, side="right") - 1
+    return min(max(i, 0), n - 2)
+
+
+@numba.njit(cache=True)
+def sample_cached(
+    arrays, time_ns, time_regular, gap_ns, glat, lat_regular, glon, lon_regular, lookup, lat,
+    lon, t_ns,
+):  # fmt: skip
+    """Locate points on a component's grid and time axis and interpolate its cached nodes.
+
+    The steps of ``track._sample_component`` for a grid of at least 2 x 2 nodes and a time axis
+    of at least two steps -- time weights (``_time_weights``), cells and bilinear weights,
+    corner columns of the node cache, then :func:`bilinear_in_time` -- with the same arithmetic
+    in the same order, one point at a time.
+
+    Returns
+    -------
+    status : int
+        0 done; 1 a time outside the axis or in a gap, or a corner node not in the cache: the
+        caller takes the numpy path, which raises or reads the nodes (nothing else is valid).
+    out, bad0, bad1 : numpy.ndarray
+        As :func:`bilinear_in_time`.
+    it0, wt, inside : numpy.ndarray
+        Lower time index, its upper weight, and whether each point lies on the grid.
+    """
+    nk = len(arrays)
+    n = lat.size
+    out = np.zeros((nk, n))
+    bad0 = np.zeros(n, dtype=np.bool_)
+    bad1 = np.zeros(n, dtype=np.bool_)
+    it0 = np.zeros(n, dtype=np.int64)
+    wt = np.zeros(n)
+    inside = np.zeros(n, dtype=np.bool_)
+    key = arrays[0]
+    nt, nlat, nlon = time_ns.size, glat.size, glon.size
+    col = np.zeros(4, dtype=np.int64)
+    cw = np.empty(4)
+    w = np.empty(4)
+    for j in range(n):
+        t = t_ns[j]
+        if t < time_ns[0] or t > time_ns[nt - 1]:
+            return 1, out, bad0, bad1, it0, wt, inside
+        i0 = _cell(time_ns, t, time_regular)
+        dt = float(time_ns[i0 + 1] - time_ns[i0])
+        wtj = float(t - time_ns[i0]) / dt
+        if dt > gap_ns and wtj > 0.0 and wtj < 1.0:
+            return 1, out, bad0, bad1, it0, wt, inside
+        it0[j] = i0
+        wt[j] = wtj
+        la, lo = lat[j], lon[j]
+        ins = la >= glat[0] and la <= glat[nlat - 1] and lo >= glon[0] and lo <= glon[nlon - 1]
+        inside[j] = ins
+        i = _cell(glat, la, lat_regular)
+        k = _cell(glon, lo, lon_regular)
+        wy = min(max((la - glat[i]) / (glat[i + 1] - glat[i]), 0.0), 1.0)
+        wx = min(max((lo - glon[k]) / (glon[k + 1] - glon[k]), 0.0), 1.0)
+        cw[0] = (1 - wy) * (1 - wx)
+        cw[1] = (1 - wy) * wx
+        cw[2] = wy * (1 - wx)
+        cw[3] = wy * wx
+        for c in range(4):
+            flat = (i + (c >> 1)) * nlon + (k + (c & 1))
+            if ins:
+                col[c] = lookup[flat]
+                if col[c] < 0:
+                    return 1, out, bad0, bad1, it0, wt, inside
+            else:
+                col[c] = 0
+        for lev in range(2):
+            it = i0 if lev == 0 else i0 + 1
+            wlev = 1.0 - wtj if lev == 0 else wtj
+            ok = ins
+            for c in range(4):
+                if not np.isfinite(key[it, col[c]]):
+                    ok = False
+            wl = wlev if ok else 0.0
+            for c in range(4):
+                w[c] = wl * cw[c]
+            q = 0
+            for arr in arrays:
+                if ok:
+                    s = 0.0
+                    for c in range(4):
+                        s += w[c] * np.float64(arr[it, col[c]])
+                    out[q, j] += s
+                else:
+                    out[q, j] += 0.0
+                q += 1
+            if lev == 0:
+                bad0[j] = not ok
+            else:
+                bad1[j] = not ok
+    return 0, out, bad0, bad1, it0, wt, inside

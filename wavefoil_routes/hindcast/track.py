@@ -61,6 +61,8 @@ class _NodeCache:
         self.time_ns = comp.time.astype("datetime64[ns]").astype(np.int64)
         self.time_step_ns = float(np.median(np.diff(self.time_ns))) if comp.time.size > 1 else 0.0
         self.time_regular = _is_regular(self.time_ns)
+        #: Whether the latitude and longitude axes are regular (set on first use).
+        self.axes_regular: tuple[bool, bool] | None = None
 
     def ensure(self, nodes: np.ndarray) -> None:
         nodes = np.asarray(nodes, dtype=np.int64)
@@ -173,6 +175,12 @@ def _sample_component(
 ) -> dict[str, np.ndarray]:
     """Interpolated arrays of ``comp`` (see Component.arrays) at 1-D points."""
     cache = _cache(hindcast, comp)
+    fast = _sample_cached(comp, cache, lat, lon, t_ns)
+    if fast is not None:
+        out, bad0, bad1, it0, wt, inside = fast
+        _fill_fallback(hindcast, comp, cache, lat, lon, t_ns, radius_m, inside, out,
+                       [(it0, 1.0 - wt, bad0), (it0 + 1, wt, bad1)])  # fmt: skip
+        return out
     it0, it1, wt = _time_weights(comp, cache, t_ns, lat, lon)
     glat, glon = comp.lat, comp.lon
     nlat, nlon = glat.size, glon.size
@@ -205,7 +213,14 @@ def _sample_component(
         need_fallback = [(it0, 1.0 - wt, bad0), (it1, wt, bad1)]
     else:
         need_fallback = [(it0, 1.0 - wt, np.ones(n, bool)), (it1, wt, np.ones(n, bool))]
-    for it, wlev, bad in need_fallback:
+    _fill_fallback(hindcast, comp, cache, lat, lon, t_ns, radius_m, inside, out, need_fallback)
+    return out
+
+
+def _fill_fallback(hindcast, comp, cache, lat, lon, t_ns, radius_m, inside, out, levels):
+    """Add the nearest valid node's value of every (time index, weight, bad) level to ``out``
+    where that level was not interpolated (land, missing data, off the grid)."""
+    for it, wlev, bad in levels:
         bad = bad & (wlev > 0)
         if not np.any(bad):
             continue
@@ -215,7 +230,31 @@ def _sample_component(
         )
         for k in comp.arrays:
             out[k][idx] += wlev[idx] * vals[k]
-    return out
+
+
+def _sample_cached(comp: Component, cache: _NodeCache, lat, lon, t_ns):
+    """The compiled path of :func:`_sample_component` (:func:`._track_kernel.sample_cached`):
+    (values by name, bad0, bad1, it0, wt, inside), or None where the numpy path must run (a
+    grid or time axis too small, a node not yet cached, a time outside the data or in a gap;
+    the numpy path then reads the nodes or raises)."""
+    if comp.lat.size < 2 or comp.lon.size < 2 or cache.time_ns.size < 2 or not cache.nodes.size:
+        return None
+    if comp.lat.dtype != np.float64 or comp.lon.dtype != np.float64:
+        return None  # (the numpy path's axis arithmetic would be in another precision)
+    from ._track_kernel import sample_cached
+
+    if cache.axes_regular is None:
+        cache.axes_regular = (_is_regular(comp.lat), _is_regular(comp.lon))
+    arrays = tuple(cache.arrays[k] for k in comp.arrays)  # arrays[0] is the key field
+    status, values, bad0, bad1, it0, wt, inside = sample_cached(
+        arrays, cache.time_ns, cache.time_regular, _GAP_FACTOR * cache.time_step_ns,
+        comp.lat, cache.axes_regular[0], comp.lon, cache.axes_regular[1], cache.lookup,
+        np.ascontiguousarray(lat, dtype=float), np.ascontiguousarray(lon, dtype=float),
+        np.ascontiguousarray(t_ns, dtype=np.int64),
+    )  # fmt: skip
+    if status:
+        return None
+    return dict(zip(comp.arrays, values, strict=True)), bad0, bad1, it0, wt, inside
 
 
 def _nearest_valid(hindcast, comp, cache, lat, lon, it, t_ns, radius_m, inside):

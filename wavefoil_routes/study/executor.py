@@ -295,7 +295,8 @@ def run_study(
     voyages = pd.concat(frames, ignore_index=True)
     voyages = voyages.sort_values([*st.KEY_COLUMNS, "voyage"], kind="stable")
     voyages = voyages.reset_index(drop=True)
-    summary = st.summary(voyages, n_aborted=n_aborted, seed=study.seed)
+    threads = n_workers if backend == "loky" else 1
+    summary = st.summary(voyages, n_aborted=n_aborted, seed=study.seed, n_threads=threads)
     meta = {
         "package_version": __version__,
         **facts,

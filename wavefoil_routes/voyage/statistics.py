@@ -193,6 +193,7 @@ def summary(
     n_aborted: dict[tuple, int] | None = None,
     seed: int = 0,
     n_boot: int = N_BOOTSTRAP,
+    n_threads: int = 1,
 ) -> pd.DataFrame:
     """One row per cell: distribution of savings and shares of time (Tables 4-8).
 
@@ -208,14 +209,33 @@ def summary(
         Seed of the bootstrap (combined with the cell key).
     n_boot : int
         Bootstrap resamples.
+    n_threads : int
+        Threads computing the cells' bootstrap intervals (each cell has its own seeded stream,
+        so the intervals do not depend on it; numpy draws, gathers and averages without the
+        GIL).
 
     Returns
     -------
     pandas.DataFrame
         :data:`SUMMARY_COLUMNS`. Percent-of-time columns are weighted by sailing time.
     """
+    groups = list(_groups(voyages))
+
+    def ci(item):
+        key, g = item
+        return bootstrap_mean_ci(
+            g["saving_pct"].to_numpy(dtype=float), _cell_seed(seed, key), n_boot=n_boot
+        )
+
+    if n_threads > 1 and len(groups) > 1:
+        from concurrent.futures import ThreadPoolExecutor
+
+        with ThreadPoolExecutor(min(n_threads, len(groups))) as pool:
+            intervals = list(pool.map(ci, groups))
+    else:
+        intervals = [ci(item) for item in groups]
     rows = []
-    for key, g in _groups(voyages):
+    for (key, g), (lo, hi) in zip(groups, intervals, strict=True):
         x = g["saving_pct"].to_numpy(dtype=float)
         dur = g["duration_h"].to_numpy(dtype=float)
         total_h = dur.sum()
@@ -224,7 +244,6 @@ def summary(
             if n_aborted is not None and tuple(key) in n_aborted
             else int(g["n_aborted_before"].sum())
         )
-        lo, hi = bootstrap_mean_ci(x, _cell_seed(seed, key), n_boot=n_boot)
         e_nf = g["energy_no_foils_kwh"].to_numpy(dtype=float)
         e_f = g["energy_foils_kwh"].to_numpy(dtype=float)
         fuel_nf = g["fuel_no_foils_t"].to_numpy(dtype=float)

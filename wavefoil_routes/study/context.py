@@ -110,6 +110,32 @@ def _context(study: StudyConfig) -> _Context:
     return ctx
 
 
+def _preload_routes(ctx: _Context) -> None:
+    """Read every hindcast node the routes' voyages can touch into the node cache, then close
+    the files: their decompression caches (some 60 MB for the bundled sample) would otherwise
+    stay in every process; a node needed later (a nearest-valid-node search further out)
+    reopens its file on demand."""
+    from ..hindcast.track import preload
+
+    for route in ctx.routes.values():
+        lat, lon, _ = route.position(np.linspace(0.0, route.length_m, 200))
+        preload(ctx.hindcast, lat, lon)
+    ctx.hindcast.close()
+    _release_freed_memory()
+
+
+def _release_freed_memory() -> None:
+    """Hand the heap memory freed so far back to the operating system (glibc's
+    ``malloc_trim``; nothing elsewhere)."""
+    import ctypes
+    import ctypes.util
+
+    try:
+        ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6").malloc_trim(0)
+    except (OSError, AttributeError):
+        pass
+
+
 def _calm_speed(physics: ShipPhysics, brake_power_w: float) -> float:
     """Speed in calm water and calm air at a brake power (own air drag per the ship config)."""
     zero = np.zeros(1)
@@ -185,11 +211,7 @@ def check_study(study: StudyConfig, tables: Any = None) -> dict[str, Any]:
                 f"the hindcast {what} ({span}) ends before voyages starting at the window end "
                 f"{w1} can arrive (calm-water arrival {need}); move window.end earlier"
             )
-    from ..hindcast.track import preload
-
-    for route in ctx.routes.values():  # read the nodes along the routes once, fail early
-        lat, lon, _ = route.position(np.linspace(0.0, route.length_m, 200))
-        preload(ctx.hindcast, lat, lon)
+    _preload_routes(ctx)  # read the nodes along the routes once, fail early
     facts: dict[str, Any] = dict(ctx.hindcast.metadata())
     facts["tables_source"] = _tables_source(tabs)
     tattrs = getattr(tabs, "attrs", {}) or {}

@@ -103,10 +103,17 @@ def resolve_jobs(n_jobs: int, n_tasks: int) -> tuple[int, str | None]:
 
 
 def _warm(study: StudyConfig, tables: Any) -> None:
-    """Open the study's hindcast and tables in a worker before its first task (errors are the
-    main process's to report)."""
+    """Open the study's hindcast and tables in a worker before its first task, read the
+    hindcast nodes along the routes and load the compiled kernels (one throw-away voyage),
+    while the main process checks the study (errors are the main process's to report)."""
+    from .context import _preload_routes
+
     try:
-        _context(study).tables(tables)
+        ctx = _context(study)
+        ctx.tables(tables)
+        _preload_routes(ctx)
+        one = np.zeros(1, dtype=np.int64)
+        _run_task(study, one, one, tables)
     except Exception:
         pass
 

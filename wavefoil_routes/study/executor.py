@@ -135,11 +135,18 @@ def _local_results(
     progress: Callable[[int], None] | None,
 ) -> list[UnitResult]:
     """The tasks' results, in task order, from ``n_processes`` processes: this one, whose
-    hindcast and tables are already open, computes every ``n_processes``-th task while the
-    ``n_processes - 1`` worker processes of ``executor`` compute the others."""
+    hindcast and tables are already open, and the ``n_processes - 1`` worker processes of
+    ``executor``.
+
+    This process starts with the first task; the others are queued for the workers in task
+    order. Whenever this process is free it takes back the last queued task that no worker has
+    started (a worker still starting up then delays nothing), so the processes finish close
+    together; which process computes a task never changes its numbers.
+    """
     from concurrent.futures import as_completed
 
-    theirs = [i for i in range(len(tasks)) if i % n_processes]
+    mine = [0] if tasks else []
+    theirs = list(range(1, len(tasks)))
     futures = {executor.submit(_run_task, study, *tasks[i], tables): i for i in theirs}
     out: list[Any] = [None] * len(tasks)
 
@@ -149,7 +156,19 @@ def _local_results(
         if progress is not None:
             progress(int(out[i].slots.size))
 
-    for i in range(0, len(tasks), n_processes):
+    def take_back() -> int | None:
+        for f in sorted(futures, key=futures.get, reverse=True):
+            if f.cancel():  # not started by a worker: this process computes it
+                return futures.pop(f)
+        return None
+
+    while True:
+        if mine:
+            i = mine.pop(0)
+        else:
+            i = take_back()
+            if i is None:
+                break
         out[i] = _run_task(study, *tasks[i], tables, progress)
         for f in [f for f in futures if f.done()]:
             collect(f)

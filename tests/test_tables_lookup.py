@@ -162,6 +162,9 @@ def test_at_many_equals_at_field_by_field():
     v[:5] = tabs.speed_nodes_m_s
     h[:4] = tabs.hs_nodes_m
     prof = tabs.speed_profiles(h, t, b, models)
+    for (i, w), (i_ref, w_ref) in zip(prof._located, tabs._locate_sea_states(h, t, b), strict=True):
+        np.testing.assert_array_equal(i, i_ref)  # the compiled location is _locate's
+        np.testing.assert_array_equal(w, w_ref)
     wanted = [("added_resistance_n", None), ("added_resistance_foils_n", None),
               ("emerged_time_frac", None), ("foil_thrust_n", models[0]),
               ("foil_thrust_n", models[1])]  # fmt: skip

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-__all__ = ["multilinear_corners", "fields_at_speeds"]
+__all__ = ["multilinear_corners", "fields_at_speeds", "locate_points"]
 
 
 @numba.njit(cache=True)
@@ -114,3 +114,45 @@ def fields_at_speeds(fields, hs_scaled, strides4, strides3, index, weight, hs, s
             out[f, p] = val[0] * (1.0 - w) + val[1] * w
             f += 1
     return out
+
+
+@numba.njit(cache=True)
+def locate_points(axes, values, tol):
+    """``lookup._locate`` of several axes at once: lower node index and upper-node weight.
+
+    Parameters
+    ----------
+    axes : tuple of numpy.ndarray
+        The node values of each axis, increasing.
+    values : numpy.ndarray
+        (axes, points) coordinates.
+    tol : float
+        Relative tolerance beyond the ends (of ``max(1, span)``), as ``_locate``.
+
+    Returns
+    -------
+    status : int
+        0 done; otherwise 1 + the first axis with a NaN or a value beyond the grid (the caller
+        runs ``_locate`` for its error message).
+    index, weight : numpy.ndarray
+        (axes, points).
+    """
+    na, m = values.shape
+    index = np.empty((na, m), dtype=np.int64)
+    weight = np.empty((na, m))
+    d = 0
+    for nodes in axes:
+        n = nodes.size
+        lo, hi = nodes[0], nodes[n - 1]
+        span = tol * max(1.0, abs(hi - lo))
+        for p in range(m):
+            x = values[d, p]
+            if np.isnan(x) or x < lo - span or x > hi + span:
+                return 1 + d, index, weight
+            x = min(max(x, lo), hi)
+            i = np.searchsorted(nodes, x, side="right") - 1
+            i = min(max(i, 0), n - 2)
+            index[d, p] = i
+            weight[d, p] = (x - nodes[i]) / (nodes[i + 1] - nodes[i])
+        d += 1
+    return 0, index, weight

@@ -128,13 +128,18 @@ class SpeedProfiles:
     Built by :meth:`PerformanceTables.speed_profiles`; fields are evaluated when first asked for.
     """
 
-    def __init__(self, tables: PerformanceTables, hs_m: NDArray, located: list) -> None:
+    def __init__(
+        self,
+        tables: PerformanceTables,
+        hs_m: NDArray,
+        located: list,
+        arrays: tuple[NDArray, NDArray] | None = None,
+    ) -> None:
         self._tables = tables
         self._hs = hs_m
         self._located = located
         self._at_nodes: dict[tuple[str, str | None], NDArray] = {}
-        self._index: NDArray | None = None
-        self._weight: NDArray | None = None
+        self._index, self._weight = arrays if arrays is not None else (None, None)
 
     @property
     def speed_nodes_m_s(self) -> NDArray:
@@ -422,5 +427,14 @@ class PerformanceTables:
         for m in thrust_models:
             self._model(m)
         hs, tp, head = (np.asarray(a, dtype=float) for a in (hs_m, tp_s, heading_rad))
-        located = self._locate_sea_states(hs, tp, head)
+        if hs.ndim == 1 and hs.shape == tp.shape == head.shape:  # compiled, same numbers
+            from ._lookup_kernel import locate_points
+
+            status, index, weight = locate_points(
+                (self._hs, self._tp, self._head), np.stack([hs, tp, fold_heading(head)]), 1e-9
+            )
+            if not status:
+                located = [(index[d], weight[d]) for d in range(3)]
+                return SpeedProfiles(self, hs, located, (index, weight))
+        located = self._locate_sea_states(hs, tp, head)  # (raises for values off the grid)
         return SpeedProfiles(self, hs, located)

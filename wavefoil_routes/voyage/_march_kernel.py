@@ -120,19 +120,35 @@ def _calm(v, k):
 
 
 @numba.njit(cache=True)
-def _from_apparent(va, beta, k):
-    """Eq. 3 with Blendermann's C_X (ship/wind.py ``wind_resistance_from_apparent``). [N]"""
-    b = _fold(_fold(beta))  # CxCurve folds, and so does blendermann_cx
-    cdl_af = k[18] if b <= 0.5 * np.pi else k[19]
-    cdl = cdl_af * k[15] / k[16]
-    s = math.sin(2.0 * b)
-    denom = 1.0 - 0.5 * k[20] * (1.0 - cdl / k[17]) * (s * s)
-    cx = -cdl_af * math.cos(b) / denom
-    return -0.5 * k[14] * va * va * k[15] * cx
+def _wind_constants(k):
+    """The speed-independent leading products of :func:`_from_apparent`, evaluated as there
+    (left to right): (-0.5 rho_air, 0.5 delta (1 - CDl / CDt) bow, the same stern)."""
+    out = np.empty(3)
+    out[0] = -0.5 * k[14]
+    for j in range(2):
+        cdl = k[18 + j] * k[15] / k[16]
+        out[1 + j] = 0.5 * k[20] * (1.0 - cdl / k[17])
+    return out
 
 
 @numba.njit(cache=True)
-def _wind(v, course, ws, trig, k):
+def _from_apparent(va, beta, k, kw):
+    """Eq. 3 with Blendermann's C_X (ship/wind.py ``wind_resistance_from_apparent``). [N]
+
+    ``kw`` = :func:`_wind_constants` of ``k``: the same products numpy forms left to right,
+    formed once per solve instead of once per evaluation.
+    """
+    b = _fold(_fold(beta))  # CxCurve folds, and so does blendermann_cx
+    bow = b <= 0.5 * np.pi
+    cdl_af = k[18] if bow else k[19]
+    s = math.sin(2.0 * b)
+    denom = 1.0 - (kw[1] if bow else kw[2]) * (s * s)
+    cx = -cdl_af * math.cos(b) / denom
+    return kw[0] * va * va * k[15] * cx
+
+
+@numba.njit(cache=True)
+def _wind(v, course, ws, trig, k, kw):
     """Resistance due to wind (ship/wind.py ``wind_resistance``). [N]
 
     ``trig`` = (sin, cos) of the wind direction and (sin, cos) of the course, which do not
@@ -145,9 +161,9 @@ def _wind(v, course, ws, trig, k):
     beta = np.pi - _mod(np.pi - (dir_from - course), _TWO_PI)
     if not speed > 0.0:
         beta = 0.0
-    r = _from_apparent(speed, beta, k)
+    r = _from_apparent(speed, beta, k, kw)
     if k[21] == 0.0:
-        r = r - _from_apparent(v, 0.0, k)
+        r = r - _from_apparent(v, 0.0, k, kw)
     return r
 
 
@@ -163,8 +179,8 @@ def _interp(nodes, row, x):
 
 
 @numba.njit(cache=True)
-def _power(v, k, course, ws, trig, nodes, row, eta):
-    r = _calm(v, k) + _wind(v, course, ws, trig, k) + _interp(nodes, row, v)
+def _power(v, k, kw, course, ws, trig, nodes, row, eta):
+    r = _calm(v, k) + _wind(v, course, ws, trig, k, kw) + _interp(nodes, row, v)
     return r * v / eta
 
 
@@ -205,6 +221,7 @@ def solve_speeds(
     m = power_w.size
     out = np.full(m, np.nan)
     eta = eta_d * eta_s
+    kw = _wind_constants(k)
     n_bad = 0
     for j in range(m):
         p = power_w[j]
@@ -215,7 +232,7 @@ def solve_speeds(
         p_cbrt = np.cbrt(p)
         lo, hi = 0.0, v_max
         g_lo = -p_cbrt
-        p_hi = _power(hi, k, c, w_s, trig, nodes, row, eta)
+        p_hi = _power(hi, k, kw, c, w_s, trig, nodes, row, eta)
         g_hi = np.cbrt(p_hi) - p_cbrt
         if not (p > 0.0 and np.isfinite(p_hi) and p_hi >= p):
             continue
@@ -228,7 +245,7 @@ def solve_speeds(
             x = hi - g_hi * (hi - lo) / (g_hi - g_lo)
             if not np.isfinite(x) or x <= lo or x >= hi:
                 x = 0.5 * (lo + hi)
-            px = _power(x, k, c, w_s, trig, nodes, row, eta)
+            px = _power(x, k, kw, c, w_s, trig, nodes, row, eta)
             gx = np.cbrt(px) - p_cbrt
             if not np.isfinite(px):
                 done = True  # out stays NaN

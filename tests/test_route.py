@@ -180,3 +180,34 @@ def test_sample_and_errors():
         route.position(route.length_m * 1.01)
     with pytest.raises(UserInputError):
         route.sample()
+
+
+def test_compiled_positions_are_pyprojs_to_the_bit(configs):
+    """Positions through the legs' geodesic lines set up once (``_geodesic.py``, PROJ's
+    ``geod_lineinit`` and ``geod_genposition``) equal ``pyproj.Geod.fwd`` bit for bit, on the
+    configured routes both ways and on a random many-leg route, at the ends and leg joins too;
+    a route sent to another process sets its lines up again."""
+    import pickle
+
+    routes = [
+        Route.from_config(cfg, d)
+        for cfg in load_routes(configs / "routes.yaml").routes.values()
+        for d in ("forward", "reverse")
+    ]
+    rng = np.random.default_rng(4)
+    pts = np.column_stack([rng.uniform(-70, 70, 9), rng.uniform(-180, 180, 9)])
+    routes.append(Route.from_points(pts, "random"))
+    for r in routes:
+        if r._geodesic_lines() is None:
+            pytest.skip("PROJ's geodesic functions are not reachable on this platform")
+        d = np.concatenate([rng.uniform(0, r.length_m, 5000), [0.0, r.length_m],
+                            r._leg_start_m, np.cumsum(r.leg_lengths_m)])  # fmt: skip
+        got = r.position(d)
+        r._lines[:] = [None]  # the pyproj path
+        ref = r.position(d)
+        r._lines.clear()
+        for g, e in zip(got, ref, strict=True):
+            np.testing.assert_array_equal(g, e)
+        again = pickle.loads(pickle.dumps(r))
+        for g, e in zip(again.position(d), ref, strict=True):
+            np.testing.assert_array_equal(g, e)

@@ -47,6 +47,7 @@ class Route:
     _leg_start_m: np.ndarray = field(init=False, repr=False, compare=False)
     _leg_length_m: np.ndarray = field(init=False, repr=False, compare=False)
     _leg_azimuth_deg: np.ndarray = field(init=False, repr=False, compare=False)
+    _lines: list = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         pts = np.asarray(self.points, dtype=float)
@@ -60,6 +61,7 @@ class Route:
         object.__setattr__(self, "_leg_length_m", dist)
         object.__setattr__(self, "_leg_start_m", np.concatenate([[0.0], np.cumsum(dist)[:-1]]))
         object.__setattr__(self, "_leg_azimuth_deg", np.atleast_1d(np.asarray(az12, float)))
+        object.__setattr__(self, "_lines", [])  # the legs' geodesic lines, set up on first use
 
     # ----------------------------------------------------------------------------------------
     @classmethod
@@ -143,8 +145,18 @@ class Route:
             np.searchsorted(self._leg_start_m, d, side="right") - 1, 0, len(self.points) - 2
         )
         along = np.minimum(d - self._leg_start_m[leg], self._leg_length_m[leg])
-        pts = np.asarray(self.points, dtype=float)
-        lon, lat, back_az = WGS84.fwd(pts[leg, 1], pts[leg, 0], self._leg_azimuth_deg[leg], along)
+        lines = self._geodesic_lines()
+        if lines is not None:  # pyproj's numbers, one compiled loop (_geodesic.py)
+            from ._geodesic import positions
+
+            lat, lon, back_az = positions(
+                lines.fptr, lines.address, lines.stride, leg.astype(np.int64), along
+            )
+        else:
+            pts = np.asarray(self.points, dtype=float)
+            lon, lat, back_az = WGS84.fwd(
+                pts[leg, 1], pts[leg, 0], self._leg_azimuth_deg[leg], along
+            )
         course = np.deg2rad(np.mod(np.asarray(back_az, dtype=float) + 180.0, 360.0))
         course = np.where(course >= 2 * np.pi, course - 2 * np.pi, course)
         return (
@@ -152,6 +164,17 @@ class Route:
             np.asarray(lon, dtype=float).reshape(shape),
             course.reshape(shape),
         )
+
+    def _geodesic_lines(self):
+        """The legs' lines for :func:`._geodesic.positions`, or None (then ``WGS84.fwd``)."""
+        if not self._lines:
+            from ._geodesic import lines_for
+
+            pts = np.asarray(self.points, dtype=float)
+            self._lines.append(
+                lines_for(WGS84.a, WGS84.f, pts[:-1, 0], pts[:-1, 1], self._leg_azimuth_deg)
+            )
+        return self._lines[0]
 
     def sample(
         self, n: int | None = None, spacing_m: float | None = None

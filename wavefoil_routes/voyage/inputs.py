@@ -26,6 +26,7 @@ __all__ = [
     "SpeedProfiles",
     "GriddedTables",
     "speed_profiles",
+    "profile_maker",
     "ShipPhysics",
 ]
 
@@ -196,9 +197,19 @@ def speed_profiles(
     :meth:`GriddedTables.speed_profiles` where the tables have it, else direct look-ups (the
     fields that do not depend on the thrust model are looked up with the first model).
     """
+    return profile_maker(tables)(hs_m, tp_s, heading_rad, thrust_models)
+
+
+def profile_maker(tables: TableLookup) -> Callable[..., SpeedProfiles]:
+    """:func:`speed_profiles` bound to one set of tables, so that the protocol check (which
+    evaluates the tables' properties, ``coverage`` included) runs once, not every time step."""
     if isinstance(tables, GriddedTables):
-        return tables.speed_profiles(hs_m, tp_s, heading_rad, thrust_models)
-    return _LookupProfiles(tables, hs_m, tp_s, heading_rad, thrust_models[0])
+        return tables.speed_profiles
+
+    def lookup_profiles(hs_m, tp_s, heading_rad, thrust_models):
+        return _LookupProfiles(tables, hs_m, tp_s, heading_rad, thrust_models[0])
+
+    return lookup_profiles
 
 
 @dataclass(frozen=True)

@@ -22,7 +22,7 @@ from .inputs import (
     ShipPhysics,
     TableLookup,
     VoyageRules,
-    speed_profiles,
+    profile_maker,
 )
 
 __all__ = ["relative_wave_heading", "VoyageTotals", "VoyageBatch", "march"]
@@ -232,6 +232,7 @@ def march(
     t_em = np.zeros((nv, n))
     t_limit = np.full(n, np.inf)
 
+    make_profiles = profile_maker(tables)  # the protocol check once, not per step
     while active.any():
         idx = np.flatnonzero(active)
         m = idx.size
@@ -270,7 +271,7 @@ def march(
         p_b = p_all[idx]
         beta = relative_wave_heading(course, sea["wave_dir_from"])
         ws, wd = sea["wind_speed"], sea["wind_dir_from"]
-        prof = speed_profiles(tables, hs, tp, beta, models)
+        prof = make_profiles(hs, tp, beta, models)
         v = _speeds(physics, prof, p_b, course, ws, wd)
         bad_v = ~np.isfinite(v) | (v <= 0)
         if bad_v.any():

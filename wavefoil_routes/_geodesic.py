@@ -39,9 +39,12 @@ def _library():
             import pyproj._geod  # noqa: F401  (loads the library)
 
             with open("/proc/self/maps") as f:
-                paths = [line.split()[-1] for line in f if "libproj" in line.split()[-1]]
-            if paths:
-                lib = ctypes.CDLL(paths[0])
+                paths = {line.split()[-1] for line in f if "libproj" in line.split()[-1]}
+            # pyproj's own copy (a wheel bundles it); another package's copy is never taken
+            own = [q for q in paths if "pyproj" in q]
+            path = own[0] if len(own) == 1 else (next(iter(paths)) if len(paths) == 1 else None)
+            if path is not None:
+                lib = ctypes.CDLL(path)
                 lib.geod_init.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_double]
                 lib.geod_init.restype = None
                 lib.geod_lineinit.argtypes = (
@@ -49,7 +52,7 @@ def _library():
                 )
                 lib.geod_lineinit.restype = None
                 found = (lib, ctypes.cast(lib.geod_genposition, ctypes.c_void_p).value)
-        except (OSError, AttributeError, ImportError, StopIteration):
+        except (OSError, AttributeError, ImportError, IndexError):
             found = None
         _LIB.append(found)
     return _LIB[0]

@@ -309,3 +309,37 @@ def test_marcher_equals_scalar_hand_march_with_shipped_tables(
     np.testing.assert_allclose(voy["energy_no_foils_kwh"], e / 3.6e6, rtol=1e-6)
     for zero in (False, True):
         np.testing.assert_allclose(voy.loc[zero, "energy_foils_kwh"], e_f[zero] / 3.6e6, rtol=1e-6)
+
+
+def test_worker_takes_the_main_process_hindcast_nodes(configs):
+    """A worker that takes the main process's node caches (``_route_nodes`` /
+    ``_install_nodes``) samples the hindcast exactly as if it had read the files itself: the
+    same caches and the same sea states along every route, with no file read."""
+    from wavefoil_routes.hindcast.track import sample_along
+    from wavefoil_routes.study import context as c
+
+    study = load_study(configs / "study_paper.yaml")
+    c._CONTEXTS.clear()
+    main = c._context(study)
+    c._preload_routes(main)
+    nodes = c._route_nodes(main)
+    c._CONTEXTS.clear()  # a fresh process
+    worker = c._context(study)
+    c._install_nodes(worker, nodes)
+    for comp in (worker.hindcast.wave, worker.hindcast.wind):
+        comp.read = None  # any read from the files would fail
+    c._preload_routes(worker)  # finds every node present
+    for kind, (index, arrays) in nodes.items():
+        cache = worker.hindcast._cache[kind]
+        np.testing.assert_array_equal(cache.nodes, index)
+        for k, a in arrays.items():
+            np.testing.assert_array_equal(cache.arrays[k], a)
+    t0 = np.datetime64("2005-03-01T00:00", "ns")
+    for key, route in worker.routes.items():
+        lat, lon, _ = route.position(np.linspace(0.0, route.length_m, 300))
+        t = t0 + np.arange(300) * np.timedelta64(1800, "s")
+        got = sample_along(worker.hindcast, lat, lon, t)
+        ref = sample_along(main.hindcast, lat, lon, t)
+        for k in ref:
+            np.testing.assert_array_equal(got[k], ref[k], err_msg=f"{key} {k}")
+    c._CONTEXTS.clear()

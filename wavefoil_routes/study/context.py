@@ -124,6 +124,33 @@ def _preload_routes(ctx: _Context) -> None:
     _release_freed_memory()
 
 
+def _route_nodes(ctx: _Context) -> dict[str, tuple[np.ndarray, dict[str, np.ndarray]]]:
+    """This process's hindcast node caches (after :func:`_preload_routes`): component kind ->
+    (flat node indices, node series by name), for a worker to take instead of reading them."""
+    return {kind: (c.nodes, c.arrays) for kind, c in ctx.hindcast._cache.items()}
+
+
+def _install_nodes(ctx: _Context, nodes: dict) -> None:
+    """Take node caches read by another process of the same study (:func:`_route_nodes`) into
+    this process's empty caches: the same values from the same files, without reading them
+    again. Components that do not match (other times or fields) are left to be read."""
+    from ..hindcast.track import _cache
+
+    for comp in (ctx.hindcast.wave, ctx.hindcast.wind):
+        if comp is None or comp.kind not in nodes:
+            continue
+        cache = _cache(ctx.hindcast, comp)
+        index, arrays = nodes[comp.kind]
+        fits = set(arrays) == set(cache.arrays) and all(
+            a.shape == (comp.time.size, index.size) for a in arrays.values()
+        )
+        if cache.nodes.size or not fits or index.size == 0:
+            continue
+        cache.nodes = np.array(index, dtype=np.int64)
+        cache.lookup[cache.nodes] = np.arange(index.size)
+        cache.arrays = {k: np.ascontiguousarray(arrays[k]) for k in cache.arrays}
+
+
 def _release_freed_memory() -> None:
     """Hand the heap memory freed so far back to the operating system (glibc's
     ``malloc_trim``; nothing elsewhere)."""

@@ -19,7 +19,7 @@ from ..errors import ModelError, UserInputError
 from ..output import check_output_dir
 from ..voyage import statistics as st
 from ..voyage.simulate import UnitResult, VoyageRules, simulate_lanes, stream_key
-from .context import _context, check_study
+from .context import _context, _route_nodes, check_study
 from .plan import (
     MAX_CHUNK_VOYAGES,
     MIN_CHUNK_VOYAGES,
@@ -102,15 +102,33 @@ def resolve_jobs(n_jobs: int, n_tasks: int) -> tuple[int, str | None]:
     return n, None
 
 
-def _warm(study: StudyConfig, tables: Any) -> None:
-    """Open the study's hindcast and tables in a worker before its first task, read the
-    hindcast nodes along the routes and load the compiled kernels (one throw-away voyage),
-    while the main process checks the study (errors are the main process's to report)."""
-    from .context import _preload_routes
+def _open(study: StudyConfig, tables: Any) -> None:
+    """Import the package, open the study's hindcast and tables and start numba (its first
+    compiled call in a process sets up the compiler, about half a second) in a worker, while
+    the main process checks the study (errors are the main process's to report)."""
+    from ..voyage.draws import draw_start_times
 
     try:
         ctx = _context(study)
         ctx.tables(tables)
+        draw_start_times(study.seed, 0, np.zeros(1, dtype=np.int64), 0, 0.0, 1.0)
+        for route in ctx.routes.values():
+            route.position(np.zeros(1))
+    except Exception:
+        pass
+
+
+def _warm(study: StudyConfig, tables: Any, nodes: dict | None = None) -> None:
+    """Prepare a worker for its first task: take the hindcast nodes along the routes the main
+    process has read (``nodes``, :func:`.context._route_nodes`; what is missing is read here),
+    close the hindcast files and load the compiled kernels (one throw-away voyage)."""
+    from .context import _install_nodes, _preload_routes
+
+    try:
+        ctx = _context(study)
+        ctx.tables(tables)
+        if nodes:
+            _install_nodes(ctx, nodes)
         _preload_routes(ctx)
         one = np.zeros(1, dtype=np.int64)
         _run_task(study, one, one, tables)
@@ -292,8 +310,11 @@ def run_study(
             executor = _executor(n_workers - 1)  # this process is the n-th
             try:
                 for _ in range(n_workers - 1):  # they start while this process checks the study
-                    executor.submit(_warm, study, tables)
+                    executor.submit(_open, study, tables)
                 facts = check_study(study, tables)
+                nodes = _route_nodes(_context(study))  # read once, here, for every worker
+                for _ in range(n_workers - 1):
+                    executor.submit(_warm, study, tables, nodes)
                 parts = _local_results(tasks, study, tables, executor, n_workers, progress)
             except BaseException:  # an error or Ctrl-C: stop the workers now
                 executor.shutdown(wait=False, kill_workers=True)

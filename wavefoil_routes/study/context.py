@@ -133,6 +133,59 @@ def _context(study: StudyConfig) -> _Context:
     return ctx
 
 
+def _preload_routes(ctx: _Context) -> None:
+    """Read every hindcast node the routes' voyages can touch into the node cache, then close
+    the files: their decompression caches (some 60 MB for the bundled sample) would otherwise
+    stay in every process; a node needed later (a nearest-valid-node search further out)
+    reopens its file on demand."""
+    from ..hindcast.track import preload
+
+    for route in ctx.routes.values():
+        lat, lon, _ = route.position(np.linspace(0.0, route.length_m, 200))
+        preload(ctx.hindcast, lat, lon)
+    ctx.hindcast.close()
+    _release_freed_memory()
+
+
+def _route_nodes(ctx: _Context) -> dict[str, tuple[np.ndarray, dict[str, np.ndarray]]]:
+    """This process's hindcast node caches (after :func:`_preload_routes`): component kind ->
+    (flat node indices, node series by name), for a worker to take instead of reading them."""
+    return {kind: (c.nodes, c.arrays) for kind, c in ctx.hindcast._cache.items()}
+
+
+def _install_nodes(ctx: _Context, nodes: dict) -> None:
+    """Take node caches read by another process of the same study (:func:`_route_nodes`) into
+    this process's empty caches: the same values from the same files, without reading them
+    again. Components that do not match (other times or fields) are left to be read."""
+    from ..hindcast.track import _cache
+
+    for comp in (ctx.hindcast.wave, ctx.hindcast.wind):
+        if comp is None or comp.kind not in nodes:
+            continue
+        cache = _cache(ctx.hindcast, comp)
+        index, arrays = nodes[comp.kind]
+        fits = set(arrays) == set(cache.arrays) and all(
+            a.shape == (comp.time.size, index.size) for a in arrays.values()
+        )
+        if cache.nodes.size or not fits or index.size == 0:
+            continue
+        cache.nodes = np.array(index, dtype=np.int64)
+        cache.lookup[cache.nodes] = np.arange(index.size)
+        cache.arrays = {k: np.ascontiguousarray(arrays[k]) for k in cache.arrays}
+
+
+def _release_freed_memory() -> None:
+    """Hand the heap memory freed so far back to the operating system (glibc's
+    ``malloc_trim``; nothing elsewhere)."""
+    import ctypes
+    import ctypes.util
+
+    try:
+        ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6").malloc_trim(0)
+    except (OSError, AttributeError):
+        pass
+
+
 def _calm_speed(physics: ShipPhysics, brake_power_w: float) -> float:
     """Speed in calm water and calm air at a brake power (own air drag per the ship config)."""
     zero = np.zeros(1)
@@ -208,11 +261,7 @@ def check_study(study: StudyConfig, tables: Any = None) -> dict[str, Any]:
                 f"the hindcast {what} ({span}) ends before voyages starting at the window end "
                 f"{w1} can arrive (calm-water arrival {need}); move window.end earlier"
             )
-    from ..hindcast.track import preload
-
-    for route in ctx.routes.values():  # read the nodes along the routes once, fail early
-        lat, lon, _ = route.position(np.linspace(0.0, route.length_m, 200))
-        preload(ctx.hindcast, lat, lon)
+    _preload_routes(ctx)  # read the nodes along the routes once, fail early
     facts: dict[str, Any] = dict(ctx.hindcast.metadata())
     facts["tables_source"] = _tables_source(tabs)
     tattrs = getattr(tabs, "attrs", {}) or {}

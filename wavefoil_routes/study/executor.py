@@ -19,7 +19,7 @@ from ..errors import ModelError, UserInputError
 from ..output import check_output_dir
 from ..voyage import statistics as st
 from ..voyage.simulate import UnitResult, VoyageRules, simulate_lanes, stream_key
-from .context import _context, check_study
+from .context import _context, _route_nodes, check_study
 from .plan import (
     MAX_CHUNK_VOYAGES,
     MIN_CHUNK_VOYAGES,
@@ -85,9 +85,12 @@ def _run_task(
     return res
 
 
-def _collect(study: StudyConfig, all_res: UnitResult) -> tuple[pd.DataFrame, pd.DataFrame, int]:
+def _collect(
+    study: StudyConfig, all_res: UnitResult, n_threads: int = 1
+) -> tuple[pd.DataFrame, pd.DataFrame, int]:
     """The voyages table, the summary and the number of draws of a study's marched voyages
-    (``all_res``: every unit and slot, the study's variants in :func:`study_variants` order).
+    (``all_res``: every unit and slot, the study's variants in :func:`study_variants` order);
+    the summary's bootstrap on ``n_threads`` threads (the same numbers for any number).
 
     Raises
     ------
@@ -114,7 +117,7 @@ def _collect(study: StudyConfig, all_res: UnitResult) -> tuple[pd.DataFrame, pd.
     voyages = pd.concat(frames, ignore_index=True)
     voyages = voyages.sort_values([*st.KEY_COLUMNS, "voyage"], kind="stable")
     voyages = voyages.reset_index(drop=True)
-    summary = st.summary(voyages, n_aborted=n_aborted, seed=study.seed)
+    summary = st.summary(voyages, n_aborted=n_aborted, seed=study.seed, n_threads=n_threads)
     return voyages, summary, n_draws
 
 
@@ -139,11 +142,36 @@ def resolve_jobs(n_jobs: int, n_tasks: int) -> tuple[int, str | None]:
     return n, None
 
 
-def _warm(study: StudyConfig, tables: Any) -> None:
-    """Open the study's hindcast and tables in a worker before its first task (errors are the
-    main process's to report)."""
+def _open(study: StudyConfig, tables: Any) -> None:
+    """Import the package, open the study's hindcast and tables and start numba (its first
+    compiled call in a process sets up the compiler, about half a second) in a worker, while
+    the main process checks the study (errors are the main process's to report)."""
+    from ..voyage.draws import draw_start_times
+
     try:
-        _context(study).tables(tables)
+        ctx = _context(study)
+        ctx.tables(tables)
+        draw_start_times(study.seed, 0, np.zeros(1, dtype=np.int64), 0, 0.0, 1.0)
+        for route in ctx.routes.values():
+            route.position(np.zeros(1))
+    except Exception:
+        pass
+
+
+def _warm(study: StudyConfig, tables: Any, nodes: dict | None = None) -> None:
+    """Prepare a worker for its first task: take the hindcast nodes along the routes the main
+    process has read (``nodes``, :func:`.context._route_nodes`; what is missing is read here),
+    close the hindcast files and load the compiled kernels (one throw-away voyage)."""
+    from .context import _install_nodes, _preload_routes
+
+    try:
+        ctx = _context(study)
+        ctx.tables(tables)
+        if nodes:
+            _install_nodes(ctx, nodes)
+        _preload_routes(ctx)
+        one = np.zeros(1, dtype=np.int64)
+        _run_task(study, one, one, tables)
     except Exception:
         pass
 
@@ -165,11 +193,18 @@ def _local_results(
     progress: Callable[[int], None] | None,
 ) -> list[UnitResult]:
     """The tasks' results, in task order, from ``n_processes`` processes: this one, whose
-    hindcast and tables are already open, computes every ``n_processes``-th task while the
-    ``n_processes - 1`` worker processes of ``executor`` compute the others."""
+    hindcast and tables are already open, and the ``n_processes - 1`` worker processes of
+    ``executor``.
+
+    This process starts with the first task; the others are queued for the workers in task
+    order. Whenever this process is free it takes back the last queued task that no worker has
+    started (a worker still starting up then delays nothing), so the processes finish close
+    together; which process computes a task never changes its numbers.
+    """
     from concurrent.futures import as_completed
 
-    theirs = [i for i in range(len(tasks)) if i % n_processes]
+    mine = [0] if tasks else []
+    theirs = list(range(1, len(tasks)))
     futures = {executor.submit(_run_task, study, *tasks[i], tables): i for i in theirs}
     out: list[Any] = [None] * len(tasks)
 
@@ -179,7 +214,19 @@ def _local_results(
         if progress is not None:
             progress(int(out[i].slots.size))
 
-    for i in range(0, len(tasks), n_processes):
+    def take_back() -> int | None:
+        for f in sorted(futures, key=futures.get, reverse=True):
+            if f.cancel():  # not started by a worker: this process computes it
+                return futures.pop(f)
+        return None
+
+    while True:
+        if mine:
+            i = mine.pop(0)
+        else:
+            i = take_back()
+            if i is None:
+                break
         out[i] = _run_task(study, *tasks[i], tables, progress)
         for f in [f for f in futures if f.done()]:
             collect(f)
@@ -303,15 +350,19 @@ def run_study(
             executor = _executor(n_workers - 1)  # this process is the n-th
             try:
                 for _ in range(n_workers - 1):  # they start while this process checks the study
-                    executor.submit(_warm, study, tables)
+                    executor.submit(_open, study, tables)
                 facts = check_study(study, tables)
+                nodes = _route_nodes(_context(study))  # read once, here, for every worker
+                for _ in range(n_workers - 1):
+                    executor.submit(_warm, study, tables, nodes)
                 parts = _local_results(tasks, study, tables, executor, n_workers, progress)
             except BaseException:  # an error or Ctrl-C: stop the workers now
                 executor.shutdown(wait=False, kill_workers=True)
                 raise
             executor.shutdown(wait=True)
     all_res = UnitResult.concatenate(parts)
-    voyages, summary, n_draws = _collect(study, all_res)
+    threads = n_workers if backend == "loky" else 1
+    voyages, summary, n_draws = _collect(study, all_res, n_threads=threads)
     meta = {
         "package_version": __version__,
         **facts,

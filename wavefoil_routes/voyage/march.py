@@ -22,7 +22,7 @@ from .inputs import (
     ShipPhysics,
     TableLookup,
     VoyageRules,
-    speed_profiles,
+    profile_maker,
 )
 
 __all__ = ["relative_wave_heading", "VoyageTotals", "VoyageBatch", "march"]
@@ -155,12 +155,20 @@ def _speeds(physics: ShipPhysics, prof, p_b, course, ws, wd) -> np.ndarray:
     return np.asarray(v, dtype=float)
 
 
-def _foil_fields(prof, v: np.ndarray, models: Sequence[str]) -> tuple:
-    """The foil ship's table values at the speeds: added resistance with foils, emerged time
-    fraction and the thrust of each model."""
-    d_wave_f = prof.at("added_resistance_foils_n", v)
-    emerged = prof.at("emerged_time_frac", v)
-    return d_wave_f, emerged, {mdl: prof.at("foil_thrust_n", v, mdl) for mdl in models}
+def _table_fields(prof, v: np.ndarray, models: Sequence[str], with_wave: bool = False) -> tuple:
+    """The table values at the speeds, all in one pass where the profiles offer ``at_many``:
+    (with ``with_wave``) the added resistance without foils, then the foil ship's added
+    resistance with foils, its emerged time fraction and the thrust of each model (a dict)."""
+    wanted = [
+        *([("added_resistance_n", None)] if with_wave else []),
+        ("added_resistance_foils_n", None),
+        ("emerged_time_frac", None),
+        *(("foil_thrust_n", mdl) for mdl in models),
+    ]
+    at_many = getattr(prof, "at_many", None)
+    got = at_many(wanted, v) if at_many else [prof.at(k, v, mdl) for k, mdl in wanted]
+    n = len(got) - len(models)
+    return (*got[:n], dict(zip(models, got[n:], strict=True)))
 
 
 def march(
@@ -232,6 +240,7 @@ def march(
     for var in variants:
         if var.tables is not None:
             own.setdefault(var.tables, set()).add(var.thrust_model)
+    own = {tabs: sorted(mdls) for tabs, mdls in own.items()}
     tp_lo, tp_hi = rules.tp_range_s
 
     s = np.zeros(n)
@@ -245,6 +254,8 @@ def march(
     t_em = np.zeros((nv, n))
     t_limit = np.full(n, np.inf)
 
+    make_profiles = profile_maker(tables)  # the protocol check once, not per step
+    own_makers = {tabs: profile_maker(tabs) for tabs in own}
     while active.any():
         idx = np.flatnonzero(active)
         m = idx.size
@@ -283,7 +294,7 @@ def march(
         p_b = p_all[idx]
         beta = relative_wave_heading(course, sea["wave_dir_from"])
         ws, wd = sea["wind_speed"], sea["wind_dir_from"]
-        prof = speed_profiles(tables, hs, tp, beta, models or [variants[0].thrust_model])
+        prof = make_profiles(hs, tp, beta, models or [variants[0].thrust_model])
         v = _speeds(physics, prof, p_b, course, ws, wd)
         bad_v = ~np.isfinite(v) | (v <= 0)
         if bad_v.any():
@@ -306,11 +317,10 @@ def march(
         # and the thrust. Its power is taken as P_B minus the difference, which is Eq. 1 at the
         # exact speed root and free of the root finder's tolerance (so "deploying would not
         # lower the power" is decided on the physics, not on rounding).
-        d_wave = prof.at("added_resistance_n", v)
-        foil = {None: _foil_fields(prof, v, models)}
+        d_wave, *fields = _table_fields(prof, v, models, with_wave=True)
+        foil = {None: tuple(fields)}
         for tabs, own_models in own.items():
-            own_prof = speed_profiles(tabs, hs, tp, beta, sorted(own_models))
-            foil[tabs] = _foil_fields(own_prof, v, sorted(own_models))
+            foil[tabs] = _table_fields(own_makers[tabs](hs, tp, beta, own_models), v, own_models)
         e_nf[idx] += p_b * dt
         for k, var in enumerate(variants):
             d_wave_f, emerged, thrusts = foil[var.tables]

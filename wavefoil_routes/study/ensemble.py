@@ -456,12 +456,15 @@ def _member_tables(study: StudyConfig, member: Member, jobs: int) -> Any:
 
     if not member.own_tables:
         return _baseline_tables(study)
+    # only the thrust models this member sails with (model 3 alone costs more than 1 and 2)
+    models = tuple(dict.fromkeys([*study.thrust_models, *filter(None, [member.thrust_model])]))
     found = _open_tables(member.ship, _table_folders(study))
-    if found is not None:
+    if found is not None and set(models) <= set(found.thrust_models):
         return found
     path, _ = ensure_tables(
-        member.ship, tables_cache_dir(), jobs=max(1, jobs), progress=False, force=True
-    )
+        member.ship, tables_cache_dir(), jobs=max(1, jobs), progress=False, force=True,
+        models=models,
+    )  # fmt: skip
     return PerformanceTables.from_file(path)
 
 

@@ -633,6 +633,66 @@ def _linear_thrust_check(ship, r: dict, speed_kn: float, tp_s: float) -> dict:
     }
 
 
+def section_s175_headings(rep: Report) -> None:
+    """Added resistance at oblique headings (not in the paper): the S175 container ship against
+    a complete VERES 4.02.3 run (the route study's strip theory), both from the data carried in
+    tests/data/hydro/validation (tests/data/PROVENANCE.md); docs/seakeeping.md section 6."""
+    from wavefoil_routes.constants import KNOT
+    from wavefoil_routes.seakeeping.added_resistance import (
+        faltinsen_reflection,
+        pressure_integration,
+    )
+    from wavefoil_routes.seakeeping.strip_theory import solve_motions, strip_model
+    from wavefoil_routes.seastate.spectrum import pierson_moskowitz
+    from wavefoil_routes.ship.hull import hull_from_offsets
+
+    val = ROOT / "tests" / "data" / "hydro" / "validation"
+    off = pd.read_csv(val / "s175_shipx_offsets.csv", comment="#")
+    ref = pd.read_csv(val / "s175_veres_gb_added_resistance.csv", comment="#")
+    zs = np.linspace(0.0, 11.0, 45)
+    parts = []
+    for _, st in off.groupby("station"):  # the run's sections on common waterlines 0-11 m
+        st = st.sort_values("z_m")
+        y = np.interp(zs, st.z_m, st.y_m, left=0.0)
+        parts.append(pd.DataFrame({"x_m": st.x_m.iloc[0] + 87.5, "z_m": zs, "half_breadth_m": y}))
+    model = strip_model(hull_from_offsets(pd.concat(parts), 9.5, 175.0), 42.0, rho=1025.0, g=9.81)
+    omega = np.linspace(0.2, 2.0, 181)
+    spec = pierson_moskowitz(omega, 1.0, 11.0)
+    norm = 1025.0 * 9.81 * 25.4**2 / 175.0
+    speeds, headings = (10.0, 15.0, 20.0), (180.0, 150.0, 120.0)
+    rows = []
+    for h in headings:
+        row: list[Any] = [f"{h:g}"]
+        for v in speeds:
+            u, beta = v * KNOT, np.deg2rad(h)
+            sol = solve_motions(model, u, beta, omega)
+            ours = pressure_integration(model, sol)
+            ours = ours + faltinsen_reflection(model.hull, u, beta, omega, rho=1025.0, g=9.81)
+            r = ref[(ref.speed_kn == v) & (ref.heading_veres_deg == 180.0 - h)]
+            r = r.sort_values("omega_rad_s")
+            veres = np.interp(omega, r.omega_rad_s, r.raw) * norm
+            row.append(
+                f"{np.trapezoid(ours * spec, omega) / np.trapezoid(veres * spec, omega):.2f}"
+            )
+        rows.append(row)
+    rep.add("\n### Added resistance at oblique headings (not in the paper)\n")
+    rep.add(
+        "No measured oblique- or following-sea added resistance of a hull with public lines was "
+        "found; the benchmark is a complete VERES 4.02.3 run (Gerritsma-Beukelman plus its "
+        "short-wave term) for the S175 container ship, with that run's own sections "
+        "(tests/data/hydro/validation, tests/data/PROVENANCE.md). Mean added resistance in a "
+        "long-crested Pierson-Moskowitz sea, Tp 11 s, ours (pressure integration + Faltinsen "
+        "reflection) over VERES' (computed now):\n"
+    )
+    rep.add(markdown_table(["heading [deg]", *(f"{v:g} kn" for v in speeds)], rows))
+    rep.add(
+        "\nAt 120 deg the gap is in the motions (VERES' heave resonance is higher and it rolls; "
+        "our heave-pitch model has no roll); abaft the beam VERES' GB turns negative and grows "
+        "as omega_e -> 0, so it is no benchmark there. The full table, the causes and the "
+        "limits checked abaft the beam: docs/seakeeping.md section 6.\n"
+    )
+
+
 def section_foil_forces(rep: Report, ship, paper: dict, tables) -> dict:
     from wavefoil_routes.constants import KNOT
 
@@ -2165,6 +2225,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     facts["fig8"] = timed(
         body, "Fig. 8", lambda: section_added_resistance(body, ship, paper, tables)
     )
+    timed(body, "oblique headings", lambda: section_s175_headings(body))
     facts["foil"] = timed(
         body, "Figs. 10-13", lambda: section_foil_forces(body, ship, paper, tables)
     )

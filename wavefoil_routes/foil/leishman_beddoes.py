@@ -32,8 +32,10 @@ deviation from L-B 1989; the short version, step ``n`` of one section:
    re-shedding after ``T_vl + 2 (1 - f'') / St``. ``CN = CN_f + CN_v``.
 8. Beyond ``cutout_deg - cutout_delta_deg`` (40 deg) the output blends (cosine) to the static
    table, which it reaches at ``cutout_deg`` (45 deg); reverse flow is static.
-9. Finite span: Helmbold correction of lift and of the dynamic drag, outside the kernel
-   (:mod:`.unsteady_span`), with the lifting-line lag of option ``unsteady_lift``.
+9. Finite span: Helmbold correction of lift and of the dynamic drag (the consistent correction
+   of :mod:`.unsteady_span`, fused into the step; :func:`.unsteady_span.span_correct` is the
+   same as a separate pass over 2-D histories, kept as the reference the tests compare with),
+   with the lifting-line lag of option ``unsteady_lift``.
 
 A section out of water (``submerged`` False) gives zero force; when it re-enters its state
 restarts from the steady state at the current inputs. The first step of a run starts the same way.
@@ -63,8 +65,8 @@ from ..errors import NotImplementedPhysicsError, UserInputError
 from ..lb_constants import LBConstants, large_angle_constants
 from .airfoil import SectionTable, load_section
 from .finite_span import helmbold_lift_ratio
-from .forces import N_ACC, ForceCoefficients, ForceStats, add_step_sums
-from .unsteady_span import LARGE_ANGLE, UNSTEADY_LIFT, lifting_line_indicial, span_correct
+from .forces import ForceCoefficients, ForceStats, add_step_sums
+from .unsteady_span import LARGE_ANGLE, UNSTEADY_LIFT, lifting_line_indicial
 
 __all__ = [
     "LBState",
@@ -237,10 +239,6 @@ class LBState:
 
     values: NDArray[np.float64]
     last_inputs: tuple | None = None
-    #: ``[3, n_batch]`` previous normal velocity, pitch rate and fresh flag as seen by the
-    #: finite-span correction (:mod:`.unsteady_span`), carried across chunks; None: from
-    #: ``values``.
-    span_prev: NDArray[np.float64] | None = None
 
     @classmethod
     def new(cls, n_batch: int) -> LBState:
@@ -257,8 +255,7 @@ class LBState:
     def copy(self) -> LBState:
         """An independent copy."""
         last = None if self.last_inputs is None else tuple(x.copy() for x in self.last_inputs)
-        span = None if self.span_prev is None else self.span_prev.copy()
-        return LBState(self.values.copy(), last, span)
+        return LBState(self.values.copy(), last)
 
 
 # --------------------------------------------------------------------------------------------
@@ -550,24 +547,36 @@ def _step7_vortex(cv, cv0, cnv0, tau, ds, sep, incr, ac, fpp, hinv_tv, Tvl, two_
 
 @numba.njit(**_STEP)
 def _step8_blend(cnd, ccd, aa, sg, stat, inv_h, bl1, bl2):
-    """Step 8: cosine blend to the static table over ``bl1 < |alpha| < bl2``."""
+    """Step 8: cosine blend to the static table over ``bl1 < |alpha| < bl2``; also returns
+    the weight of the dynamic part (1 below ``bl1``, 0 beyond ``bl2``)."""
     if aa <= bl1:
-        return cnd, ccd
+        return cnd, ccd, 1.0
     wgt = 0.0 if aa >= bl2 else 0.5 * (1.0 + np.cos(np.pi * (aa - bl1) / (bl2 - bl1)))
     n = stat.shape[1]
     cns = sg * _lerp(stat, 0, aa * inv_h, n)
     ccs = _lerp(stat, 1, aa * inv_h, n)
-    return wgt * cnd + (1.0 - wgt) * cns, wgt * ccd + (1.0 - wgt) * ccs
+    return wgt * cnd + (1.0 - wgt) * cns, wgt * ccd + (1.0 - wgt) * ccs, wgt
 
 
 @numba.njit(**_STEP)
-def _step9_finite_span(cnd, ccd, sa, ca, kh, inv_pia):
-    """Step 9: Helmbold correction; returns finite-span cn, cc, cl, cd."""
-    cl2 = cnd * ca + ccd * sa
-    cd2 = cnd * sa - ccd * ca
-    cl3 = kh * cl2
-    cd3 = cd2 + cl3 * cl3 * inv_pia
-    return cl3 * ca + cd3 * sa, cl3 * sa - cd3 * ca, cl3, cd3
+def _step9_finite_span(cnd, ccd, cni, aa, sa, ca, kh, inv_pia, stat, inv_h):
+    """Step 9: the consistent finite-span correction of :mod:`.unsteady_span` (its module
+    docstring has the equations), fused into the step: the circulatory and separated part
+    ``cn - cn_I`` is turned into lift and drag, the lift scaled by Helmbold's ratio ``kh``, the
+    dynamic drag (drag minus the static drag at ``|alpha|``) with it, the induced drag added;
+    the apparent-mass ``cni`` (already weighted by the step-8 blend) stays 2-D. Returns
+    finite-span cn, cc, cl, cd; a 2-D section (``kh = 1``, ``inv_pia = 0``) keeps its 2-D
+    coefficients."""
+    if kh == 1.0 and inv_pia == 0.0:
+        return cnd, ccd, cnd * ca + ccd * sa, cnd * sa - ccd * ca
+    cnr = cnd - cni
+    cl_r = cnr * ca + ccd * sa
+    cd_r = cnr * sa - ccd * ca
+    n = stat.shape[1]
+    cd_st = _lerp(stat, 0, aa * inv_h, n) * abs(sa) - _lerp(stat, 1, aa * inv_h, n) * ca
+    cl3 = kh * cl_r
+    cd3 = cd_st + kh * (cd_r - cd_st) + cl3 * cl3 * inv_pia
+    return cl3 * ca + cd3 * sa + cni, cl3 * sa - cd3 * ca, cl3 + cni * ca, cd3 + cni * sa
 
 
 @numba.njit(**_STEP)
@@ -670,8 +679,10 @@ def _section_step(n, b, j, ang, speed, qrate, qrow, wet, wrow, sec, kc, dyn, sta
     st[_CNV, b] = cnv
     st[_TAU, b] = tau
 
-    cnd, ccd = _step8_blend(cnf + cnv, ccf, aa, sg, stat, inv_h, bl1, bl2)
-    cn3, cc3, cl3, cd3 = _step9_finite_span(cnd, ccd, sa, ca, sec[2, j], sec[3, j])
+    cnd, ccd, wgt = _step8_blend(cnf + cnv, ccf, aa, sg, stat, inv_h, bl1, bl2)
+    cn3, cc3, cl3, cd3 = _step9_finite_span(
+        cnd, ccd, wgt * cni, aa, sa, ca, sec[2, j], sec[3, j], stat, inv_h
+    )
     if not is_wet:
         cn3 = cc3 = cl3 = cd3 = 0.0
     return is_wet, cn3, cc3, cl3, cd3
@@ -858,37 +869,18 @@ def _setup(
 
 
 def _run_3d(args, kh, inv_pia, par, data, mode, out, sums, parallel):
-    """The 2-D kernel, then the consistent finite-span correction of
-    :func:`.unsteady_span.span_correct` (all-2-D batches skip it). ``args`` are the kernel's
-    inputs up to ``chord`` and the state; ``out`` the four history arrays (mode 0) and ``sums``
-    the statistics (mode 1)."""
+    """The kernel with the finite-span correction of step 9 fused in (a 2-D section, ``kh = 1``
+    and ``inv_pia = 0``, skips it). ``args`` are the kernel's inputs up to ``chord`` and the
+    state; ``out`` the four history arrays (mode 0) and ``sums`` the statistics (mode 1)."""
     alpha, speed, q, has_q, wet, has_wet, dt, chord, state = args
     nb = alpha.shape[1]
     inputs = (alpha, speed, q, int(has_q), wet, int(has_wet), dt, chord)
-    if np.all(kh == 1.0) and np.all(inv_pia == 0.0):
-        if mode == 0:
-            _run(_lb_histories, parallel, nb, *inputs, kh, inv_pia, par, data.dyn, data.stat,
-                 state.values, *out)  # fmt: skip
-        else:
-            _run(_lb_sums, parallel, nb, *inputs, kh, inv_pia, par, data.dyn, data.stat,
-                 state.values, sums)  # fmt: skip
-        return
-    if state.span_prev is None:
-        state.span_prev = state.values[[_W, _Q, _FRESH]].copy()
-    prev = state.span_prev
-    two_d = [np.empty(alpha.shape) for _ in range(4)]
-    ones, zeros = np.ones_like(kh), np.zeros_like(inv_pia)
-    _run(_lb_histories, parallel, nb, *inputs, ones, zeros, par, data.dyn, data.stat,
-         state.values, *two_d)  # fmt: skip
     if mode == 0:
-        dst, acc = out, np.zeros((N_ACC, 1))
+        _run(_lb_histories, parallel, nb, *inputs, kh, inv_pia, par, data.dyn, data.stat,
+             state.values, *out)  # fmt: skip
     else:
-        dst, acc = [np.zeros((1, 1))] * 4, sums
-    span_correct(
-        two_d[0], two_d[1], alpha, speed, q, has_q, wet, has_wet, dt, chord, kh, inv_pia,
-        par[_PAMAX], par[_PUMIN], par[_PBL1], par[_PBL2], data.stat, data.h,
-        prev[0], prev[1], prev[2], mode, *dst, acc,
-    )  # fmt: skip
+        _run(_lb_sums, parallel, nb, *inputs, kh, inv_pia, par, data.dyn, data.stat,
+             state.values, sums)  # fmt: skip
 
 
 def _substeps(speed, chord, dt, max_ds) -> int:

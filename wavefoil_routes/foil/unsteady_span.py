@@ -1,7 +1,6 @@
 """Finite span for the Leishman-Beddoes model: unsteady lifting line and a consistent correction.
 
-Two things the 2-D kernel of :mod:`.leishman_beddoes` does not know about a wing of finite
-aspect ratio ``A``, both applied here, outside the compiled step:
+Two things a 2-D section model does not know about a wing of finite aspect ratio ``A``:
 
 1. **Unsteady lift** (``unsteady_lift``). ``"two-d"`` keeps the 2-D Wagner lag (R. T. Jones'
    two-exponential fit). ``"lifting-line"`` maps the lag of the low-frequency unsteady lifting
@@ -14,7 +13,9 @@ aspect ratio ``A``, both applied here, outside the compiled step:
    ``1 - A1' exp(-b1' s) - A2' exp(-b2' s)`` (:func:`lifting_line_indicial`); no fit. A finite
    wing recovers its lift faster than the 2-D section (its lag acts only on the fraction
    ``k_H`` of the lift the trailing wake leaves), as Jones (1940) found.
-2. **Consistent correction** of the kernel's 2-D output (:func:`span_correct`). The route study's
+2. **Consistent correction** of the kernel's 2-D output (:func:`span_correct`; the kernel runs
+   the same equations fused into its step 9, and this separate pass is the reference the
+   tests compare it with). The route study's
    procedure scales the lift by Helmbold's ratio and adds the induced drag, but leaves the 2-D
    drag untouched, including its dynamic part: in attached flow that is the shed-wake drag
    ``CL (alpha - alpha_E)`` of the 2-D lift, which then stays at full 2-D size while the lift it

@@ -567,14 +567,29 @@ class TablesConfig(StrictModel):
     omega_lo_frac: float = Field(0.5, gt=0, lt=1, description="Lowest component / peak freq.")
     omega_hi_frac: float = Field(5.0, gt=1, le=20, description="Highest component / peak freq.")
     record_peak_periods: float = Field(
-        250.0, ge=10, le=5000, description="Record length per sea state in peak periods [-]"
+        200.0, ge=10, le=5000, description="Shortest record per sea state in peak periods [-]"
     )
     record_min_s: float = Field(600.0, ge=0, le=36000, description="Shortest record [s]")
     record_encounter_cap: float = Field(
         1.0, ge=1, le=20, description="Record counts encounter periods of the peak, <= this x Tp"
     )
     n_realisations: int = Field(
-        1, ge=1, le=200, description="Independent realisations the record is split into [-]"
+        5,
+        ge=1,
+        le=200,
+        description="Independent realisations (batches) the shortest record is split into [-]",
+    )
+    record_max_factor: float = Field(
+        5.0,
+        ge=1,
+        le=100,
+        description="Longest record / shortest; 1 = a fixed record (no convergence check) [-]",
+    )
+    thrust_se_rel: float = Field(
+        0.025, gt=0, le=1, description="Converged: standard error of the mean < this x |mean| [-]"
+    )
+    thrust_se_abs_n: float = Field(
+        200.0, ge=0, description="...or standard error of the mean thrust < this [N]"
     )
     max_step_s: float = Field(0.3, gt=0, le=1.0, description="Largest time step [s]")
     max_semichords_per_step: float = Field(

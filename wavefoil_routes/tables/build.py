@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import json
 import time
+import warnings
 from dataclasses import dataclass
 from datetime import datetime, timezone
 from pathlib import Path
@@ -367,28 +368,42 @@ def build_tables(
 
     shape4 = (hs.size, tp.size, heads.size, speeds.size)
     thrust = np.zeros((len(models),) + shape4)
+    thrust_se = np.zeros((len(models),) + shape4)
     stat_names = (
         "emerged_time_frac", "aoa_mean_rad", "aoa_std_rad", "aoa_abs_max_rad", "heave_std_m",
         "pitch_std_rad",
     )  # fmt: skip
     stats = {k: np.zeros(shape4) for k in stat_names}
     dt = np.zeros(shape4[1:])
-    nsteps = np.zeros(shape4[1:], dtype=np.int64)
+    nsteps = np.zeros(shape4, dtype=np.int64)
+    conv = np.zeros(shape4, dtype=np.int8)
     for (it, ib, iv, _), r in zip(tasks, results, strict=True):
         for im, m in enumerate(models):
             thrust[im, :, it, ib, iv] = r["foil_thrust_n"][m]
+            thrust_se[im, :, it, ib, iv] = r["foil_thrust_se_n"][m]
         for k in stat_names:
             stats[k][:, it, ib, iv] = r[k]
         dt[it, ib, iv] = r["dt_s"]
-        nsteps[it, ib, iv] = r["n_steps"]
+        nsteps[:, it, ib, iv] = r["n_steps"]
+        conv[:, it, ib, iv] = r["converged"]
+    n_open = int(conv.size - conv.sum())
+    if n_open and settings.record_max_factor > 1:
+        warnings.warn(
+            f"tables {ship.name}: {n_open} of {conv.size} sea states did not converge within "
+            f"the longest record ({settings.record_max_factor:g} x the shortest); "
+            "record_converged = 0 marks them, foil_thrust_se_n gives their standard error",
+            stacklevel=2,
+        )
 
     values = {
         "foil_thrust_n": thrust,
         **stats,
         "added_resistance_per_hs2": raw,
         "added_resistance_foils_per_hs2": raw_f,
+        "foil_thrust_se_n": thrust_se,
         "record_dt_s": dt,
         "record_steps": nsteps,
+        "record_converged": conv,
     }
     ds = table_dataset(
         values,
@@ -406,6 +421,7 @@ def build_tables(
             "conventions": CONVENTIONS,
             "created_utc": datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
             "build_seconds": round(time.perf_counter() - t0, 2),
+            "record_unconverged_nodes": n_open,
             "jobs": int(jobs),
         },
     )
@@ -470,9 +486,10 @@ def direct_sea_state(
         np.array([hs_m]), tp_s, beta, speed_m_s, _geometry(ship), grid.rao_function(speed_m_s),
         settings, _foil_spec(ship), models,
     )  # fmt: skip
-    out = {"foil_thrust_n": {m: float(v[0]) for m, v in r["foil_thrust_n"].items()}}
+    per_model = ("foil_thrust_n", "foil_thrust_se_n")
+    out = {k: {m: float(v[0]) for m, v in r[k].items()} for k in per_model}
     for k, v in r.items():
-        if k != "foil_thrust_n":
+        if k not in per_model:
             out[k] = float(np.asarray(v).ravel()[0])
     for key, q in (("added_resistance_n", grid.qtf), ("added_resistance_foils_n", grid.qtf_foils)):
         per = irregular_added_resistance(

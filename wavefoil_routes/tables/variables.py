@@ -8,7 +8,9 @@ reads them by these names and dims. Layout::
     foil_thrust_n                   (thrust_model, hs_m, tp_s, heading_deg, speed_kn)  [N]
     emerged_time_frac, aoa_*_rad, heave_std_m, pitch_std_rad  (hs_m, tp_s, heading_deg, speed_kn)
     added_resistance_per_hs2, added_resistance_foils_per_hs2  (tp_s, heading_deg, speed_kn) [N m-2]
-    record_dt_s, record_steps                                 (tp_s, heading_deg, speed_kn)
+    foil_thrust_se_n                (thrust_model, hs_m, tp_s, heading_deg, speed_kn)  [N]
+    record_dt_s                                               (tp_s, heading_deg, speed_kn)  [s]
+    record_steps, record_converged                     (hs_m, tp_s, heading_deg, speed_kn)
 
 Units are those of the file (CF strings); the look-up converts the axes to SI (heading [rad],
 speed [m/s]).
@@ -105,8 +107,17 @@ VARIABLES: tuple[TableVariable, ...] = (
         "mean added resistance in waves per Hs^2, foils deployed",
         "N m-2",
     ),
+    TableVariable(
+        "foil_thrust_se_n",
+        (THRUST_MODEL_DIM, *_D4),
+        "standard error of foil_thrust_n by batch means (independent realisations)",
+        "N",
+    ),
     TableVariable("record_dt_s", _D3, "time step of the realisation", "s"),
-    TableVariable("record_steps", _D3, "time steps of the realisation", "1"),
+    TableVariable("record_steps", _D4, "time steps of the record (all batches)", "1"),
+    TableVariable(
+        "record_converged", _D4, "1 if the standard error met the target, 0 at the longest", "1"
+    ),
 )
 
 _BY_NAME = {v.name: v for v in VARIABLES}

@@ -89,7 +89,7 @@ def test_result_does_not_depend_on_the_chunk_length(geom, short, monkeypatch):
     thrust (model 2 carries its state from chunk to chunk)."""
     args = (np.array([2.0, 4.0]), 9.0, np.pi, 9 * KNOT, geom, follows_surface, short)
     a = case_thrust(*args)
-    assert a["n_steps"] > 1000
+    assert np.all(a["n_steps"] > 1000)
     monkeypatch.setattr(thrust, "CHUNK_STEPS", 500)
     b = case_thrust(*args)
     for model in (QS, LB):

@@ -28,6 +28,7 @@ from __future__ import annotations
 import json
 import time
 import warnings
+from contextlib import contextmanager
 from dataclasses import dataclass
 from datetime import datetime, timezone
 from pathlib import Path
@@ -43,7 +44,7 @@ from ..registry import THRUST_MODELS
 from ..seastate.spectrum import pierson_moskowitz, spreading_quadrature
 from .lookup import fold_heading
 from .store import CONVENTIONS, table_path, tables_key, write_atomic
-from .thrust import FoilModelSpec, case_thrust
+from .thrust import FoilModelSpec, case_thrust, record_plan
 from .variables import table_dataset
 
 __all__ = [
@@ -261,6 +262,37 @@ def _run_task(args):
     )
 
 
+def _warm_kernels() -> None:
+    """Load the compiled foil kernels (numba's on-disk cache) in this process, on a two-step
+    record, so a worker does it while the hydrodynamics are computed, not in its first case."""
+    from ..foil.kinematics import geometry_from_sections, inflow
+    from ..foil.leishman_beddoes import leishman_beddoes_stats
+
+    a = np.zeros((2, 1))
+    leishman_beddoes_stats(a, a + 5.0, 0.1, 1.0, aspect_ratio=6.0, submerged=a == 0,
+                           pitch_rate_rad_s=a)  # fmt: skip
+    del inflow, geometry_from_sections
+
+
+def _hydro_speed(args) -> HydroGrid:
+    """The master-grid hydrodynamics at one speed (one task of the build), then the kernels
+    warmed (:func:`_warm_kernels`)."""
+    ship, speed, head, omega = args
+    grid = hydro_grid(ship, np.array([speed]), head, omega)
+    _warm_kernels()
+    return grid
+
+
+def _stack(grids: list[HydroGrid]) -> HydroGrid:
+    """One grid from per-speed grids (in speed order)."""
+    cat = lambda name: np.concatenate([getattr(g, name) for g in grids], axis=0)  # noqa: E731
+    g0 = grids[0]
+    return HydroGrid(
+        cat("speed_m_s"), g0.heading_rad, g0.omega_rad_s, cat("heave"), cat("pitch"),
+        cat("qtf"), cat("qtf_foils"),
+    )  # fmt: skip
+
+
 def _speed_slice(grid: HydroGrid, i: int) -> HydroGrid:
     """The grid at one speed (what a task needs; small to send to a worker)."""
     s = slice(i, i + 1)
@@ -270,20 +302,26 @@ def _speed_slice(grid: HydroGrid, i: int) -> HydroGrid:
     )  # fmt: skip
 
 
-def _task_results(args: list, jobs: int, backend: str, scheduler: str | None):
-    """Results of ``_run_task`` for every task, in task order, from the chosen executor."""
+@contextmanager
+def _executor(jobs: int, backend: str, scheduler: str | None):
+    """``run(fn, args) -> iterator of fn(a)`` in task order, on the chosen executor; the same
+    workers serve every call inside the ``with`` (so the hydrodynamics tasks warm them)."""
     from joblib import Parallel, delayed, parallel_config
+
+    def over(par):
+        return lambda fn, args: par(delayed(fn)(a) for a in args)
 
     if backend == "dask":
         from .._cluster import dask_client
 
         with dask_client(scheduler), parallel_config(backend="dask", n_jobs=-1):
-            yield from Parallel(return_as="generator")(delayed(_run_task)(a) for a in args)
+            with Parallel(return_as="generator") as par:
+                yield over(par)
     elif jobs == 1:
-        yield from (_run_task(a) for a in args)
+        yield lambda fn, args: (fn(a) for a in args)
     else:
-        par = Parallel(n_jobs=jobs, backend="loky", return_as="generator")
-        yield from par(delayed(_run_task)(a) for a in args)
+        with Parallel(n_jobs=jobs, backend="loky", return_as="generator") as par:
+            yield over(par)
 
 
 def build_tables(
@@ -321,11 +359,6 @@ def build_tables(
     xarray.Dataset
         The table (layout in :mod:`wavefoil_routes.tables.store`).
     """
-    from tqdm.auto import tqdm
-
-    from .._version import __version__
-    from .store import ship_hash
-
     settings = settings or TablesConfig()
     if ship.foils is None:
         raise UserInputError(f"{ship.name}: the ship config has no 'foils' section")
@@ -334,14 +367,29 @@ def build_tables(
     if backend not in BACKENDS:
         raise UserInputError(f"unknown backend '{backend}' (valid: {', '.join(BACKENDS)})")
     t0 = time.perf_counter()
+    speeds = np.asarray(settings.speed_kn, float) * KNOT
+    omega = hydro_omega_grid(settings)
+    with _executor(jobs, backend, scheduler) as run:
+        head_h = _hydro_headings(settings)
+        grid = _stack(list(run(_hydro_speed, [(ship, v, head_h, omega) for v in speeds])))
+        ds = _build_cases(ship, settings, models, grid, run, progress, t0, jobs)
+    return ds
+
+
+def _build_cases(ship, settings, models, grid, run, progress, t0, jobs) -> xr.Dataset:
+    """The thrust tasks of :func:`build_tables` on ``run`` (:func:`_executor`) and the Dataset."""
+    from tqdm.auto import tqdm
+
+    from .._version import __version__
+    from .store import ship_hash
+
     hs = np.asarray(settings.hs_m, float)
     tp = np.asarray(settings.tp_s, float)
     head_deg = np.asarray(settings.heading_deg, float)
     spd_kn = np.asarray(settings.speed_kn, float)
     speeds = spd_kn * KNOT
     heads = np.radians(head_deg)
-    omega = hydro_omega_grid(settings)
-    grid = hydro_grid(ship, speeds, _hydro_headings(settings), omega)
+    omega = grid.omega_rad_s
     geom = _geometry(ship)
     foil = _foil_spec(ship)
 
@@ -355,13 +403,20 @@ def build_tables(
     slices = [_speed_slice(grid, i) for i in range(speeds.size)]
     tasks = [
         (it, ib, iv, (hs, tp[it], heads[ib], speeds[iv], geom, slices[iv], settings, foil, models))
-        for iv in range(speeds.size)[::-1]  # fast speeds (shortest steps) first
+        for iv in range(speeds.size)
         for ib in range(heads.size)
         for it in range(tp.size)
     ]
+    # longest first (steps of the shortest record), so that no long case is left for the end
+    chord_min = float(geom.chord_m.min())
+    cost = [
+        -record_plan(tp[it], float(fold_heading(heads[ib])), speeds[iv], chord_min, settings)[1]
+        for it, ib, iv, _ in tasks
+    ]
+    tasks = [tasks[i] for i in np.argsort(cost, kind="stable")]
     bar = tqdm(total=len(tasks), desc=f"tables {ship.name}", unit="sea state", disable=not progress)
     results = []
-    for r in _task_results([t[3] for t in tasks], jobs, backend, scheduler):
+    for r in run(_run_task, [t[3] for t in tasks]):
         results.append(r)
         bar.update()
     bar.close()

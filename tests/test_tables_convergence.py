@@ -1,0 +1,100 @@
+"""Adaptive record length of the tables (issue 14 item 5): batch means and the stopping rule.
+
+Expected values are independent of the code under test: the standard error of a mean of
+independent batches is ``stdev / sqrt(k)`` (``statistics.stdev``); the stopping rule is checked
+at its two limits (a target every node meets at once, and one no node can meet); the record of
+an Hs does not depend on the other Hs of its case (the batches of a case share one
+realisation, each Hs stops on its own); the first blocks are the ``n_realisations``
+realisations of :func:`case_components` (so a fixed record is the record of earlier builds).
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+
+import numpy as np
+import pytest
+
+from wavefoil_routes.config import TablesConfig
+from wavefoil_routes.constants import KNOT
+from wavefoil_routes.foil.geometry import foil_sections
+from wavefoil_routes.foil.kinematics import geometry_from_sections
+from wavefoil_routes.tables.thrust import (
+    CaseInputs,
+    FoilModelSpec,
+    batch_standard_error,
+    block_components,
+    case_components,
+    case_thrust,
+    record_plan,
+)
+
+QS, LB = "quasi-static", "leishman-beddoes"
+
+
+@pytest.fixture(scope="module")
+def geom(ship):
+    return geometry_from_sections(foil_sections(ship), np.radians(ship.foils.pitch_deg))
+
+
+def heaving(omega, beta):
+    """A ship that follows the surface in heave (RAO 1): the foils move with the waves."""
+    return np.ones(np.shape(omega), complex), np.zeros(np.shape(omega), complex)
+
+
+def _short(**kw):
+    return TablesConfig(record_peak_periods=20, record_min_s=60, **kw)
+
+
+def test_batch_standard_error_is_stdev_over_root_k():
+    rng = np.random.default_rng(3)
+    x = rng.normal(size=(7, 3))
+    want = [statistics.stdev(x[:, j]) / math.sqrt(7) for j in range(3)]
+    np.testing.assert_allclose(batch_standard_error(x), want, rtol=1e-12)
+    assert np.all(np.isnan(batch_standard_error(x[:1])))
+
+
+def test_an_easy_target_stops_at_the_shortest_record(geom):
+    s = _short(thrust_se_abs_n=1e9)
+    dt, steps, k_min, _ = record_plan(9.0, np.pi, 9 * KNOT, float(geom.chord_m.min()), s)
+    r = case_thrust(np.array([0.0, 2.0, 4.0]), 9.0, np.pi, 9 * KNOT, geom, heaving, s)
+    assert r["n_steps"].tolist() == [steps, k_min * steps, k_min * steps]  # calm: one batch
+    assert r["converged"].all()
+    assert r["foil_thrust_se_n"][LB][0] == 0.0
+
+
+def test_an_impossible_target_runs_to_the_longest_record(geom):
+    s = _short(thrust_se_rel=1e-9, thrust_se_abs_n=0.0, record_max_factor=2)
+    _, steps, k_min, k_max = record_plan(9.0, np.pi, 9 * KNOT, float(geom.chord_m.min()), s)
+    assert k_max == 2 * k_min
+    r = case_thrust(np.array([2.0, 4.0]), 9.0, np.pi, 9 * KNOT, geom, heaving, s)
+    assert r["n_steps"].tolist() == [k_max * steps] * 2
+    assert not r["converged"].any()
+    for m in (QS, LB):
+        assert np.all(r["foil_thrust_se_n"][m] > 0)
+
+
+def test_each_hs_stops_on_its_own(geom):
+    """The thrust and record of Hs 4 m are the same alone and with other Hs in the case."""
+    s = _short()
+    both = case_thrust(np.array([1.0, 4.0]), 9.0, 0.75 * np.pi, 12 * KNOT, geom, heaving, s)
+    alone = case_thrust(np.array([4.0]), 9.0, 0.75 * np.pi, 12 * KNOT, geom, heaving, s)
+    assert both["n_steps"][1] == alone["n_steps"][0]
+    for m in (QS, LB):
+        assert both["foil_thrust_n"][m][1] == pytest.approx(alone["foil_thrust_n"][m][0],
+                                                            rel=1e-12)  # fmt: skip
+        assert both["foil_thrust_se_n"][m][1] == pytest.approx(
+            alone["foil_thrust_se_n"][m][0], rel=1e-9
+        )
+
+
+@pytest.mark.parametrize("realisation", ["periodic", "random-frequency"])
+def test_blocks_are_the_realisations_of_a_fixed_record(geom, realisation):
+    s = _short(realisation=realisation, n_realisations=4)
+    case = CaseInputs(9.0, np.pi, 6.0, geom, heaving, s, FoilModelSpec())
+    ref = case_components(9.0, np.pi, 6.0, 300.0, s)
+    for k in range(4):
+        b = block_components(case, k, 300.0)
+        for name in ("omega", "amplitude", "phase", "dtheta"):
+            np.testing.assert_array_equal(getattr(b, name), getattr(ref[k], name))

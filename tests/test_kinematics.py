@@ -173,3 +173,30 @@ def test_fused_quasi_static_sums_equal_the_model():
                              submerged=wet)  # fmt: skip
     np.testing.assert_allclose(sums[:, 0] / t.size, ref.mean_u2c_cc, rtol=1e-5, atol=1e-6)
     np.testing.assert_allclose(sums[:, 1] / t.size, ref.mean_u2c_cn, rtol=1e-5, atol=1e-6)
+
+
+def test_branch_free_atan2_is_libm_to_two_ulp():
+    """The inflow kernel's SIMD arctan2 (kinematics._atan2, Cephes' atan) against numpy's
+    (libm) over 25 decades of both arguments, the signed zeros and the axes included."""
+    from numba import njit
+
+    from wavefoil_routes.foil.kinematics import _atan2
+
+    @njit
+    def many(y, x):
+        out = np.empty(y.size)
+        for i in range(y.size):
+            out[i] = _atan2(y[i], x[i])
+        return out
+
+    rng = np.random.default_rng(5)
+    n = 200_000
+    y = rng.normal(size=n) * np.exp(rng.uniform(-30, 28, n))
+    x = rng.normal(size=n) * np.exp(rng.uniform(-30, 28, n))
+    edge = [(0.0, 0.0), (0.0, -0.0), (-0.0, 0.0), (-0.0, -0.0), (0.0, 1.0), (0.0, -1.0),
+            (2.0, 0.0), (-2.0, -0.0), (1.0, 1.0), (-1.0, -1.0), (1e-300, -1e300)]  # fmt: skip
+    y[: len(edge)], x[: len(edge)] = zip(*edge, strict=True)
+    ours, ref = many(y, x), np.arctan2(y, x)
+    np.testing.assert_array_equal(np.signbit(ours[: len(edge)]), np.signbit(ref[: len(edge)]))
+    ulp = np.abs(ours - ref) / np.spacing(np.maximum(np.abs(ref), 1e-300))
+    assert ulp.max() <= 2.0, f"max error {ulp.max()} ulp"

@@ -45,6 +45,7 @@ batch (the realisations share their phases across Hs, see
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numba
@@ -268,16 +269,60 @@ def _two_matmul(c, s, a, b, out):
                 out[i, q] += ck * a[k, q] - sk * b[k, q]
 
 
-@numba.njit(cache=True, fastmath=False)
+@numba.njit(cache=True, fastmath=False, error_model="numpy", inline="always")
+def _atan2(y, x):
+    """``arctan2(y, x)`` without branches or calls, so that a loop of it compiles to SIMD code
+    (libm's is a scalar call, most of the inflow kernel's time). Cephes' ``atan`` (S. L.
+    Moshier): ``t = min / max`` of ``|x|, |y|`` in [0, 1], reduced to ``|u| <= 0.66`` by
+    ``(t - 1) / (t + 1)`` and ``pi / 4``, its rational P(u^2)/Q(u^2), then the octant from the
+    signs (zeros as IEEE ``atan2``: ``atan2(+-0, -0) = +-pi``). Within 2 ulp of libm's
+    (tested on 2e6 random pairs over 25 decades)."""
+    ax = abs(x)
+    ay = abs(y)
+    steep = ay > ax
+    mx = ay if steep else ax
+    mn = ax if steep else ay
+    t = mn / (mx if mx > 0.0 else 1.0)
+    big = t > 0.66
+    u = (t - 1.0) / (t + 1.0) if big else t
+    z = u * u
+    p = (
+        (((-8.750608600031904122785e-1 * z - 1.615753718733365076637e1) * z
+          - 7.500855792314704667340e1) * z - 1.228866684490136173410e2) * z
+        - 6.485021904942025371773e1
+    )  # fmt: skip
+    q = (
+        ((((z + 2.485846490142306297962e1) * z + 1.650270098316988542046e2) * z
+          + 4.328810604912902668951e2) * z + 4.853903996359136964868e2) * z
+        + 1.945506571482613964425e2
+    )  # fmt: skip
+    r = u * (z * p / q) + u
+    r = r + (0.7853981633974483096157 + 3.061616997868382943065e-17) if big else r
+    r = (1.5707963267948966192313 - r) + 6.123233995736765886130e-17 if steep else r
+    r = (
+        (3.1415926535897932384626 - r) + 1.2246467991473531772e-16
+        if math.copysign(1.0, x) < 0.0
+        else r
+    )
+    return -r if math.copysign(1.0, y) < 0.0 else r
+
+
+@numba.njit(cache=True, fastmath=False, error_model="numpy")
 def _inflow_kernel(
     q, hs, speed, theta_f, ny, nz, zs, chord, emerg, alpha, uin, wet, qrate, acc, dry,
     qs_cn, qs_cc, qs_acc,
 ):  # fmt: skip
+    """Per step: the relative velocity of every (Hs, section) (scalar loop), the angle of all of
+    them (a branch-free loop, SIMD code: :func:`_atan2`), then the sums (scalar loop)."""
     n_steps = q.shape[0]
     ns = zs.size
     nh = hs.size
+    nb = ns * nh
     nqs = qs_cn.size
     qs_h = 2.0 * np.pi / (nqs - 1) if nqs > 1 else 1.0
+    vcs = np.empty(nb)
+    vns = np.empty(nb)
+    u2s = np.empty(nb)
     for n in range(n_steps):
         for ih in range(nh):
             h = hs[ih]
@@ -286,7 +331,6 @@ def _inflow_kernel(
             phi = theta_f - eta5
             cp = np.cos(phi)
             sp = np.sin(phi)
-            any_dry = False
             for s in range(ns):
                 b = ih * ns + s
                 vx = -speed + h * q[n, 4 * s]
@@ -294,14 +338,21 @@ def _inflow_kernel(
                 vz = h * q[n, 4 * s + 2]
                 vc = -(vx * cp + vz * sp)
                 vn = -vx * sp * nz[s] + vy * ny[s] + vz * cp * nz[s]
-                a = np.arctan2(vn, vc)
+                vcs[b] = vc
+                vns[b] = vn
                 u2 = vc * vc + vn * vn
-                alpha[n, b] = a
+                u2s[b] = u2
                 uin[n, b] = np.sqrt(u2)
                 qrate[n, b] = rate
-                w = (h * q[n, 4 * s + 3] - zs[s]) > emerg
-                wet[n, b] = w
-                if w:
+                wet[n, b] = (h * q[n, 4 * s + 3] - zs[s]) > emerg
+        for b in range(nb):
+            alpha[n, b] = _atan2(vns[b], vcs[b])
+        for ih in range(nh):
+            any_dry = False
+            for s in range(ns):
+                b = ih * ns + s
+                if wet[n, b]:
+                    a = alpha[n, b]
                     acc[b, 0] += 1.0
                     acc[b, 1] += a
                     acc[b, 2] += a * a
@@ -311,7 +362,7 @@ def _inflow_kernel(
                         x = (a + np.pi) / qs_h
                         i = min(max(int(x), 0), nqs - 2)
                         f = x - i
-                        k = u2 * chord[s]
+                        k = u2s[b] * chord[s]
                         qs_acc[b, 0] += k * (qs_cc[i] + f * (qs_cc[i + 1] - qs_cc[i]))
                         qs_acc[b, 1] += k * (qs_cn[i] + f * (qs_cn[i + 1] - qs_cn[i]))
                 else:

@@ -3,9 +3,10 @@
 Expected values are independent of the code under test: the standard error of a mean of
 independent batches is ``stdev / sqrt(k)`` (``statistics.stdev``); the stopping rule is checked
 at its two limits (a target every node meets at once, and one no node can meet); the record of
-an Hs does not depend on the other Hs of its case (the batches of a case share one
-realisation, each Hs stops on its own); the first blocks are the ``n_realisations``
-realisations of :func:`case_components` (so a fixed record is the record of earlier builds).
+an Hs does not depend on the other Hs of its case (the Hs of a case share the realisations,
+each Hs stops on its own); the realisations are those of :func:`case_components` (so a node
+that runs one whole realisation has the record of earlier builds); a node that runs exactly the
+realisation's record has its plain record mean (no batching in it).
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ from wavefoil_routes.tables.thrust import (
     CaseInputs,
     FoilModelSpec,
     batch_standard_error,
-    block_components,
+    realisation_components,
     case_components,
     case_thrust,
     record_plan,
@@ -57,19 +58,19 @@ def test_batch_standard_error_is_stdev_over_root_k():
 
 def test_an_easy_target_stops_at_the_shortest_record(geom):
     s = _short(thrust_se_abs_n=1e9)
-    dt, steps, k_min, _ = record_plan(9.0, np.pi, 9 * KNOT, float(geom.chord_m.min()), s)
+    _, edges, _, k_min, _ = record_plan(9.0, np.pi, 9 * KNOT, float(geom.chord_m.min()), s)
     r = case_thrust(np.array([0.0, 2.0, 4.0]), 9.0, np.pi, 9 * KNOT, geom, heaving, s)
-    assert r["n_steps"].tolist() == [steps, k_min * steps, k_min * steps]  # calm: one batch
+    assert r["n_steps"].tolist() == [edges[1], edges[k_min], edges[k_min]]  # calm: one batch
     assert r["converged"].all()
     assert r["foil_thrust_se_n"][LB][0] == 0.0
 
 
 def test_an_impossible_target_runs_to_the_longest_record(geom):
     s = _short(thrust_se_rel=1e-9, thrust_se_abs_n=0.0, record_max_factor=2)
-    _, steps, k_min, k_max = record_plan(9.0, np.pi, 9 * KNOT, float(geom.chord_m.min()), s)
-    assert k_max == 2 * k_min
+    _, edges, per, _, k_max = record_plan(9.0, np.pi, 9 * KNOT, float(geom.chord_m.min()), s)
+    assert k_max == 2 * per
     r = case_thrust(np.array([2.0, 4.0]), 9.0, np.pi, 9 * KNOT, geom, heaving, s)
-    assert r["n_steps"].tolist() == [k_max * steps] * 2
+    assert r["n_steps"].tolist() == [2 * edges[-1]] * 2
     assert not r["converged"].any()
     for m in (QS, LB):
         assert np.all(r["foil_thrust_se_n"][m] > 0)
@@ -90,11 +91,23 @@ def test_each_hs_stops_on_its_own(geom):
 
 
 @pytest.mark.parametrize("realisation", ["periodic", "random-frequency"])
-def test_blocks_are_the_realisations_of_a_fixed_record(geom, realisation):
+def test_realisations_are_those_of_a_fixed_record(geom, realisation):
     s = _short(realisation=realisation, n_realisations=4)
     case = CaseInputs(9.0, np.pi, 6.0, geom, heaving, s, FoilModelSpec())
     ref = case_components(9.0, np.pi, 6.0, 300.0, s)
     for k in range(4):
-        b = block_components(case, k, 300.0)
+        b = realisation_components(case, k, 300.0)
         for name in ("omega", "amplitude", "phase", "dtheta"):
             np.testing.assert_array_equal(getattr(b, name), getattr(ref[k], name))
+
+
+def test_one_whole_realisation_is_the_plain_record_mean(geom):
+    """Stopping after exactly one realisation (10 batches) gives the mean of the unbatched
+    record (one batch of the whole realisation): the batching does not change the value."""
+    s = _short(thrust_se_abs_n=1e9, record_min_batches=10)
+    one = _short(thrust_se_abs_n=1e9, record_batches=2, record_min_batches=2)
+    args = (np.array([3.0]), 9.0, 0.75 * np.pi, 12 * KNOT, geom, heaving)
+    a, b = case_thrust(*args, s), case_thrust(*args, one)
+    assert a["n_steps"][0] == b["n_steps"][0]
+    for m in (QS, LB):
+        assert a["foil_thrust_n"][m][0] == pytest.approx(b["foil_thrust_n"][m][0], rel=1e-12)

@@ -35,8 +35,12 @@ def geom(ship):
 
 @pytest.fixture(scope="module")
 def short():
-    """Short records (about 20 peak periods) keep the cases quick."""
-    return TablesConfig(record_peak_periods=20, record_min_s=60)
+    """Short records (about 20 peak periods) keep the cases quick; one whole realisation (no
+    stop before its end, no extension), on which the periodic realisation's second moments
+    are exact."""
+    return TablesConfig(
+        record_peak_periods=20, record_min_s=60, record_min_batches=10, record_max_factor=1
+    )
 
 
 def follows_surface(omega, beta):

@@ -567,23 +567,23 @@ class TablesConfig(StrictModel):
     omega_lo_frac: float = Field(0.5, gt=0, lt=1, description="Lowest component / peak freq.")
     omega_hi_frac: float = Field(5.0, gt=1, le=20, description="Highest component / peak freq.")
     record_peak_periods: float = Field(
-        200.0, ge=10, le=5000, description="Shortest record per sea state in peak periods [-]"
+        250.0, ge=10, le=5000, description="Record of a realisation in peak periods [-]"
     )
     record_min_s: float = Field(600.0, ge=0, le=36000, description="Shortest record [s]")
     record_encounter_cap: float = Field(
         1.0, ge=1, le=20, description="Record counts encounter periods of the peak, <= this x Tp"
     )
     n_realisations: int = Field(
-        5,
-        ge=1,
-        le=200,
-        description="Independent realisations (batches) the shortest record is split into [-]",
+        1, ge=1, le=200, description="Independent realisations the record is split into [-]"
+    )
+    record_batches: int = Field(
+        10, ge=2, le=1000, description="Batches (for batch means) per realisation [-]"
+    )
+    record_min_batches: int = Field(
+        4, ge=2, le=100000, description="Batches before the first convergence check [-]"
     )
     record_max_factor: float = Field(
-        5.0,
-        ge=1,
-        le=100,
-        description="Longest record / shortest; 1 = a fixed record (no convergence check) [-]",
+        4.0, ge=1, le=100, description="Longest record / the record of record_peak_periods [-]"
     )
     thrust_se_rel: float = Field(
         0.025, gt=0, le=1, description="Converged: standard error of the mean < this x |mean| [-]"

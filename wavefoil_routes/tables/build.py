@@ -410,7 +410,7 @@ def _build_cases(ship, settings, models, grid, run, progress, t0, jobs) -> xr.Da
     # longest first (steps of the shortest record), so that no long case is left for the end
     chord_min = float(geom.chord_m.min())
     cost = [
-        -record_plan(tp[it], float(fold_heading(heads[ib])), speeds[iv], chord_min, settings)[1]
+        -record_plan(tp[it], float(fold_heading(heads[ib])), speeds[iv], chord_min, settings)[1][-1]
         for it, ib, iv, _ in tasks
     ]
     tasks = [tasks[i] for i in np.argsort(cost, kind="stable")]
@@ -445,8 +445,9 @@ def _build_cases(ship, settings, models, grid, run, progress, t0, jobs) -> xr.Da
     if n_open and settings.record_max_factor > 1:
         warnings.warn(
             f"tables {ship.name}: {n_open} of {conv.size} sea states did not converge within "
-            f"the longest record ({settings.record_max_factor:g} x the shortest); "
-            "record_converged = 0 marks them, foil_thrust_se_n gives their standard error",
+            f"the longest record ({settings.record_max_factor:g} x {settings.record_peak_periods:g}"
+            " peak periods); record_converged = 0 marks them, foil_thrust_se_n gives their "
+            "standard error",
             stacklevel=2,
         )
 

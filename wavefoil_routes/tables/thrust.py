@@ -65,10 +65,10 @@ __all__ = [
     "case_components",
     "series_generator",
     "case_thrust",
-    "Block",
     "CaseInputs",
-    "BLOCK_MODELS",
-    "block_components",
+    "OneWayRunner",
+    "BATCH_RUNNERS",
+    "realisation_components",
     "record_plan",
     "batch_standard_error",
     "converged",
@@ -183,25 +183,8 @@ def _qs_table(section: str, aspect_ratio: float, reynolds_number: float | None):
 
 
 @dataclass(frozen=True)
-class Block:
-    """One batch of a case: an independent realisation, ``steps`` steps of ``dt_s``, run for the
-    significant wave heights ``hs_m`` still active (not yet converged).
-
-    What a thrust model's runner (:data:`BLOCK_MODELS`) is given; everything else of the case
-    (heading, speed, geometry, RAOs, settings, foil options) is in ``case``.
-    """
-
-    case: CaseInputs
-    index: int
-    comps: WaveComponents
-    dt_s: float
-    steps: int
-    hs_m: NDArray
-
-
-@dataclass(frozen=True)
 class CaseInputs:
-    """The values of a (Tp, heading, speed) case shared by all its blocks."""
+    """The values of a (Tp, heading, speed) case shared by all its realisations."""
 
     tp_s: float
     heading_rad: float
@@ -212,11 +195,11 @@ class CaseInputs:
     foil: FoilModelSpec
 
 
-def block_components(case: CaseInputs, k: int, record_s: float) -> WaveComponents:
-    """Unit-Hs wave components of block ``k`` of a case: the ``k``-th child of the sea state's
-    seed (:func:`~wavefoil_routes.seastate.realisation.sea_state_seed`), so block ``k`` is the
-    same whatever the number of blocks, and blocks ``0 .. n - 1`` are the ``n_realisations``
-    realisations of :func:`case_components`."""
+def realisation_components(case: CaseInputs, k: int, record_s: float) -> WaveComponents:
+    """Unit-Hs wave components of realisation ``k`` of a case: the ``k``-th child of the sea
+    state's seed (:func:`~wavefoil_routes.seastate.realisation.sea_state_seed`), so realisation
+    ``k`` is the same whatever the number of realisations, and realisations ``0 .. n - 1`` are
+    those of :func:`case_components`."""
     st = case.settings
     parent = sea_state_seed(st.seed, case.tp_s, case.heading_rad, case.speed_m_s)
     ss = np.random.SeedSequence(parent.entropy, spawn_key=(*parent.spawn_key, k))
@@ -228,107 +211,138 @@ def block_components(case: CaseInputs, k: int, record_s: float) -> WaveComponent
     return pm_components(1.0, case.tp_s, [ss], *band, st.spreading_s)
 
 
-class _OneWayBlock:
-    """Models 1 and 2 over one block (one-way: the kinematics do not depend on the foil
-    forces, so the unit-Hs series of the block is synthesised once, scaled to every active Hs
-    and streamed through the inflow kernel, which evaluates model 1, and L-B)."""
+class OneWayRunner:
+    """Models 1 and 2 (and the kinematic statistics) over one realisation, batch by batch.
+
+    One-way: the kinematics do not depend on the foil forces, so the realisation's unit-Hs
+    series is synthesised once, scaled to every active Hs and streamed through the inflow
+    kernel, which evaluates model 1, and L-B, whose state runs on from batch to batch.
+    The interface every batch runner has (:data:`BATCH_RUNNERS`):
+
+    * ``Runner(case, comps, dt_s, n_steps, hs_m, models)``: one realisation (``comps``, periodic
+      on ``n_steps`` steps of ``dt_s``) for the Hs ``hs_m``;
+    * ``run_batch(n0, n) -> {model: (n_hs,) thrust [N]}``: the means over steps ``n0 ..
+      n0 + n - 1``, which follow the previous batch;
+    * ``keep(mask)``: go on with the Hs ``hs_m[mask]`` only (the others have converged).
+    """
 
     MODELS = (QUASI_STATIC.name, LEISHMAN_BEDDOES.name)
 
-    def __init__(self, block: Block, models: tuple[str, ...]):
-        c = block.case
-        g, hs, foil = c.geom, block.hs_m, c.foil
-        ns, nh = g.size, hs.size
-        nb = ns * nh
-        self.nh, self.ns = nh, ns
-        self.acc = np.zeros((nb, 4))
-        self.dry = np.zeros(nh)
-        self.ship_sq = np.zeros(2)
-        qs = None
-        if QUASI_STATIC.name in models:
-            cn_t, cc_t = _qs_table(foil.section, g.aspect_ratio, foil.reynolds_number)
-            qs = (cn_t, cc_t, np.zeros((nb, 2)))
-        run_lb = LEISHMAN_BEDDOES.name in models
-        lb_stats = None
-        if run_lb:
-            from ..foil.leishman_beddoes import LBState, leishman_beddoes_stats
+    def __init__(self, case, comps, dt_s, n_steps, hs_m, models):
+        g, foil = case.geom, case.foil
+        self.case, self.dt, self.hs = case, float(dt_s), np.asarray(hs_m, float)
+        self.models = tuple(m for m in models if m in self.MODELS)
+        self.run_lb = LEISHMAN_BEDDOES.name in self.models
+        self.qs_tab = None
+        if QUASI_STATIC.name in self.models:
+            self.qs_tab = _qs_table(foil.section, g.aspect_ratio, foil.reynolds_number)
+        self.lb_state = None
+        if self.run_lb:
+            from ..foil.leishman_beddoes import LBState
 
-            lb_state = LBState.new(nb)
+            self.lb_state = LBState.new(g.size * self.hs.size)
+        chunk = min(CHUNK_STEPS, int(n_steps))
+        self.gen = series_generator(comps, case.heading_rad, case.speed_m_s, g, case.rao,
+                                    self.dt, chunk)  # fmt: skip
+
+    def keep(self, mask: NDArray) -> None:
+        ns = self.case.geom.size
+        self.hs = self.hs[mask]
+        if self.lb_state is not None:
+            cols = (np.flatnonzero(mask)[:, None] * ns + np.arange(ns)[None, :]).ravel()
+            self.lb_state.values = np.ascontiguousarray(self.lb_state.values[:, cols])
+
+    def run_batch(self, n0: int, n_steps: int) -> dict[str, NDArray]:
+        """Thrust per model and, under ``"_kin"``, the kinematic sums of the batch."""
+        c, g, foil = self.case, self.case.geom, self.case.foil
+        ns, nh = g.size, self.hs.size
+        nb = ns * nh
+        acc, dry, ship_sq = np.zeros((nb, 4)), np.zeros(nh), np.zeros(2)
+        qs = None if self.qs_tab is None else (*self.qs_tab, np.zeros((nb, 2)))
+        lb_stats = None
+        if self.run_lb:
+            from ..foil.leishman_beddoes import leishman_beddoes_stats
+
             chord = np.tile(g.chord_m, nh)
-        steps, dt = block.steps, block.dt_s
-        gen = series_generator(
-            block.comps, c.heading_rad, c.speed_m_s, g, c.rao, dt, min(CHUNK_STEPS, steps)
-        )
-        n0 = 0
-        while n0 < steps:
-            n = min(CHUNK_STEPS, steps - n0)
-            series = gen.chunk_at(n0, n)
-            self.ship_sq += np.sum(series[:, -3:-1] ** 2, axis=0)
+        n_end = n0 + n_steps
+        while n0 < n_end:
+            n = min(self.gen.chunk, n_end - n0)
+            series = self.gen.chunk_at(n0, n)
+            ship_sq += np.sum(series[:, -3:-1] ** 2, axis=0)
             alpha, uin, qrate, wet = inflow(
-                series, hs, c.speed_m_s, g, c.settings.emergence_depth_m, self.acc, self.dry, qs
+                series, self.hs, c.speed_m_s, g, c.settings.emergence_depth_m, acc, dry, qs
             )
-            if run_lb:
+            if self.run_lb:
                 lb_stats = leishman_beddoes_stats(
-                    alpha, uin, dt, chord, section=foil.section, aspect_ratio=g.aspect_ratio,
-                    submerged=wet, pitch_rate_rad_s=qrate, constants=foil.constants,
-                    state=lb_state, stats=lb_stats, reynolds_number=foil.reynolds_number,
-                    unsteady_lift=foil.unsteady_lift, large_angle=foil.large_angle,
+                    alpha, uin, self.dt, chord, section=foil.section,
+                    aspect_ratio=g.aspect_ratio, submerged=wet, pitch_rate_rad_s=qrate,
+                    constants=foil.constants, state=self.lb_state, stats=lb_stats,
+                    reynolds_number=foil.reynolds_number, unsteady_lift=foil.unsteady_lift,
+                    large_angle=foil.large_angle,
                 )  # fmt: skip
             n0 += n
-        self.means = {}
-        if run_lb:
-            self.means[LEISHMAN_BEDDOES.name] = (lb_stats.mean_u2c_cc, lb_stats.mean_u2c_cn)
+        sums = {}
+        if self.run_lb:
+            sums[LEISHMAN_BEDDOES.name] = (lb_stats.mean_u2c_cc, lb_stats.mean_u2c_cn)
         if qs is not None:
-            self.means[QUASI_STATIC.name] = (qs[2][:, 0] / steps, qs[2][:, 1] / steps)
+            sums[QUASI_STATIC.name] = (qs[2][:, 0] / n_steps, qs[2][:, 1] / n_steps)
+        out = {m: self._thrust_n(*sums[m]) for m in self.models}
+        a = acc.reshape(nh, ns, 4)
+        out["_kin"] = (a[:, :, :3].sum(axis=1), a[:, :, 3].max(axis=1), dry, ship_sq)
+        return out
 
-    def thrust_n(self, block: Block, model: str) -> NDArray:
-        """Block-mean thrust of ``model`` per active Hs. [N]"""
-        g, foil = block.case.geom, block.case.foil
+    def _thrust_n(self, mean_cc, mean_cn) -> NDArray:
+        g, nh = self.case.geom, self.hs.size
         th = g.pitch_setting_rad
-        w = np.tile(g.weight * g.width_m, self.nh).reshape(self.nh, self.ns)
-        fc = self.means[model][0].reshape(self.nh, self.ns)
-        fn_ = self.means[model][1].reshape(self.nh, self.ns)
-        fx = fc * np.cos(th) - fn_ * g.normal_z[None, :] * np.sin(th)
-        return 0.5 * foil.water_density_kg_m3 * np.sum(w * fx, axis=1)
+        w = np.tile(g.weight * g.width_m, nh).reshape(nh, g.size)
+        fx = mean_cc.reshape(nh, g.size) * np.cos(th) - mean_cn.reshape(nh, g.size) * g.normal_z[
+            None, :
+        ] * np.sin(th)
+        return 0.5 * self.case.foil.water_density_kg_m3 * np.sum(w * fx, axis=1)
 
 
-#: Thrust models that run their own simulation per block: ``name -> runner(block) -> (n_hs,)``
-#: block-mean thrust [N] of the active Hs of ``block`` (:class:`Block`). A model whose
-#: kinematics depend on its forces (two-way) plugs in here; models 1 and 2 share the one-way
-#: pass of :class:`_OneWayBlock` instead.
-BLOCK_MODELS: dict[str, Callable[[Block], NDArray]] = {}
+#: Batch runners of the thrust models that do not run inside :class:`OneWayRunner`:
+#: ``name -> runner class`` with :class:`OneWayRunner`'s interface (``run_batch`` returns the
+#: model's thrust under its name). A model whose kinematics depend on its forces (two-way)
+#: plugs in here with one entry.
+BATCH_RUNNERS: dict[str, type] = {}
 
 
 def record_plan(
     tp_s: float, heading_rad: float, speed_m_s: float, chord_min_m: float, settings: TablesConfig
-) -> tuple[float, int, int, int]:
-    """Time step, steps per batch, and the least and most batches of a case.
+) -> tuple[float, int, int, int, int]:
+    """Time step and batch layout of a case's record (docs/tables.md section 5).
 
-    The shortest record (:func:`time_base`) is split into ``n_realisations`` batches, each an
-    independent realisation; the record grows by whole batches up to ``record_max_factor``
-    times the shortest (docs/tables.md section 5).
+    A realisation is ``1 / n_realisations`` of the record of :func:`time_base`, split into
+    ``record_batches`` batches; the record grows batch by batch from ``record_min_batches``
+    up to ``record_max_factor`` times the :func:`time_base` record, a new realisation (the next
+    child seed) starting where one ends.
 
     Returns
     -------
     dt_s : float
         Time step. [s]
-    steps : int
-        Steps per batch. [-]
-    min_batches, max_batches : int
-        Batches of the shortest and the longest record. [-]
+    edges : numpy.ndarray
+        ``(record_batches + 1,)`` first step of every batch of a realisation and its end
+        (batches of equal length to one step). [-]
+    batches_per_realisation, min_batches, max_batches : int
+        Batches of a realisation, of the shortest and of the longest record. [-]
     """
     dt, n_steps = time_base(tp_s, heading_rad, speed_m_s, chord_min_m, settings)
-    k = settings.n_realisations
-    return dt, int(math.ceil(n_steps / k)), k, int(round(k * settings.record_max_factor))
+    per_real = int(math.ceil(n_steps / settings.n_realisations))
+    nb = settings.record_batches
+    edges = np.rint(np.linspace(0, per_real, nb + 1)).astype(np.int64)
+    k_max = int(round(nb * settings.n_realisations * settings.record_max_factor))
+    return dt, edges, nb, min(settings.record_min_batches, k_max), k_max
 
 
-def batch_standard_error(block_means: NDArray) -> NDArray:
-    """Batch-means standard error of the mean over the first axis (independent batches of equal
-    length): ``std(ddof=1) / sqrt(k)``; NaN for fewer than two batches. [units of the input]"""
-    k = block_means.shape[0]
+def batch_standard_error(batch_means: NDArray) -> NDArray:
+    """Batch-means standard error of the mean over the first axis (batches of equal length):
+    ``std(ddof=1) / sqrt(k)``; NaN for fewer than two batches. [units of the input]"""
+    k = batch_means.shape[0]
     if k < 2:
-        return np.full(block_means.shape[1:], np.nan)
-    return np.std(block_means, axis=0, ddof=1) / np.sqrt(k)
+        return np.full(batch_means.shape[1:], np.nan)
+    return np.std(batch_means, axis=0, ddof=1) / np.sqrt(k)
 
 
 def converged(mean: NDArray, se: NDArray, settings: TablesConfig) -> NDArray:
@@ -350,9 +364,9 @@ def case_thrust(
 ) -> dict[str, NDArray]:
     """Mean thrust and kinematic statistics of one (Tp, heading, speed) for a batch of Hs.
 
-    The record is run batch by batch (:func:`record_plan`); after the shortest record, and after
-    every further batch, the Hs whose batch-means standard error meets the target for every
-    model (:func:`converged`) stop, the others run on, up to the longest record. ``Hs = 0`` is
+    The record runs batch by batch (:func:`record_plan`); from ``record_min_batches`` on, after
+    every batch, the Hs whose batch-means standard error meets the target for every model
+    (:func:`converged`) stop and the others run on, up to the longest record. ``Hs = 0`` is
     calm water: steady, one batch, standard error 0.
 
     Parameters
@@ -389,64 +403,77 @@ def case_thrust(
     mirror = settings.spreading_s is None and abs(np.sin(beta0)) < 1e-9
     g = geom.take(np.flatnonzero(geom.y_m > 0), 2.0) if mirror else geom
     THRUST_MODELS.check_all(models)
-    one_way = tuple(m for m in models if m in _OneWayBlock.MODELS)
-    not_run = sorted(set(models) - set(one_way) - set(BLOCK_MODELS))
+    runners = [OneWayRunner] + [BATCH_RUNNERS[m] for m in models if m in BATCH_RUNNERS]
+    not_run = sorted(set(models) - set(OneWayRunner.MODELS) - set(BATCH_RUNNERS))
     if not_run:
         raise NotImplementedPhysicsError(f"thrust model(s) {not_run} are not run per sea state yet")
 
-    dt, steps, k_min, k_max = record_plan(tp_s, beta0, speed_m_s, float(g.chord_m.min()), settings)
+    dt, edges, per_real, k_min, k_max = record_plan(
+        tp_s, beta0, speed_m_s, float(g.chord_m.min()), settings
+    )
     case = CaseInputs(tp_s, beta0, speed_m_s, g, rao, settings, foil)
-    nh, ns = hs.size, g.size
+    nh = hs.size
     means = {m: np.full((k_max, nh), np.nan) for m in models}
-    acc = np.zeros((nh, 4))  # wet section-steps, sum alpha, sum alpha^2, max |alpha|
-    dry = np.zeros(nh)
-    ship_sq = np.zeros((nh, 2))
-    blocks = np.zeros(nh, dtype=np.int64)
-    active = hs > 0
-    calm = ~active  # steady: one batch is exact
-    done = np.zeros(nh, bool)
+    steps = np.diff(edges)
+    steps_k = np.resize(steps, k_max)  # steps of every batch of the longest record
+    kin = np.zeros((nh, 3))  # wet section-steps, sum alpha, sum alpha^2
+    amax, dry, ship_sq = np.zeros(nh), np.zeros(nh), np.zeros((nh, 2))
+    batches = np.zeros(nh, dtype=np.int64)
+    n_steps = np.zeros(nh, dtype=np.int64)
+    calm = hs == 0.0  # steady: one batch is exact
+    active = np.ones(nh, bool)
+    done = calm.copy()
+    live = []
     for k in range(k_max):
-        run = active | (calm & (k == 0))
-        if not run.any():
-            break
-        idx = np.flatnonzero(run)
-        block = Block(case, k, block_components(case, k, steps * dt), dt, steps, hs[idx])
-        ow = _OneWayBlock(block, one_way) if one_way else None
+        j = k % per_real
+        if j == 0:  # a new realisation for the Hs still running
+            idx = np.flatnonzero(active)
+            comps = realisation_components(case, k // per_real, edges[-1] * dt)
+            live = [R(case, comps, dt, edges[-1], hs[idx], models) for R in runners]
+        res = {}
+        for r in live:
+            res.update(r.run_batch(edges[j], steps[j]))
         for m in models:
-            means[m][k, idx] = ow.thrust_n(block, m) if m in one_way else BLOCK_MODELS[m](block)
-        if ow is not None:
-            a = ow.acc.reshape(idx.size, ns, 4)
-            acc[idx, 0] += a[:, :, 0].sum(axis=1)
-            acc[idx, 1] += a[:, :, 1].sum(axis=1)
-            acc[idx, 2] += a[:, :, 2].sum(axis=1)
-            acc[idx, 3] = np.maximum(acc[idx, 3], a[:, :, 3].max(axis=1))
-            dry[idx] += ow.dry
-            ship_sq[idx] += ow.ship_sq
-        blocks[idx] += 1
+            means[m][k, idx] = res[m]
+        s3, mx, d, sq = res["_kin"]
+        kin[idx] += s3
+        amax[idx] = np.maximum(amax[idx], mx)
+        dry[idx] += d
+        ship_sq[idx] += sq
+        batches[idx] += 1
+        n_steps[idx] += steps[j]
+        stop = calm[idx].copy()
         if k + 1 >= k_min:
             ok = np.ones(idx.size, bool)
             for m in models:
                 x = means[m][: k + 1, idx]
                 ok &= converged(x.mean(axis=0), batch_standard_error(x), settings)
             done[idx[ok]] = True
-            active &= ~done
-    done |= calm
+            stop |= ok
+        if stop.any():
+            active[idx[stop]] = False
+            if not active.any():
+                break
+            for r in live:
+                r.keep(~stop)
+            idx = idx[~stop]
 
     out: dict = {"foil_thrust_n": {}, "foil_thrust_se_n": {}}
     for m in models:
         x = means[m]
-        out["foil_thrust_n"][m] = np.array([np.mean(x[: blocks[i], i]) for i in range(nh)])
-        se = np.array([batch_standard_error(x[: blocks[i], i : i + 1])[0] for i in range(nh)])
+        out["foil_thrust_n"][m] = np.array(  # the record mean: batches weighted by their steps
+            [np.average(x[: batches[i], i], weights=steps_k[: batches[i]]) for i in range(nh)]
+        )
+        se = np.array([batch_standard_error(x[: batches[i], i : i + 1])[0] for i in range(nh)])
         out["foil_thrust_se_n"][m] = np.where(calm, 0.0, se)
-    n_steps = blocks * steps
     out["emerged_time_frac"] = dry / n_steps
-    nwet, s1, s2 = acc[:, 0], acc[:, 1], acc[:, 2]
+    nwet, s1, s2 = kin[:, 0], kin[:, 1], kin[:, 2]
     with np.errstate(invalid="ignore", divide="ignore"):
         mean = np.where(nwet > 0, s1 / nwet, 0.0)
         var = np.where(nwet > 0, s2 / nwet - mean**2, 0.0)
     out["aoa_mean_rad"] = mean
     out["aoa_std_rad"] = np.sqrt(np.maximum(var, 0.0))
-    out["aoa_abs_max_rad"] = acc[:, 3]
+    out["aoa_abs_max_rad"] = amax
     unit_std = np.sqrt(ship_sq / n_steps[:, None])
     out["heave_std_m"] = hs * unit_std[:, 0]
     out["pitch_std_rad"] = hs * unit_std[:, 1]

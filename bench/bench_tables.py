@@ -1,8 +1,11 @@
 """Benchmark: build the full default performance tables of the case vessel on 2 cores.
 
-Figures: ``table_build_s`` (wall time of ``build_tables`` with 2 jobs, hydrodynamics included)
-and ``table_grid_points`` (sea-state nodes Hs x Tp x heading x speed, each with both thrust
-models). Target (issue 5): at most 150 s.
+Figures: ``table_build_s`` (wall time of ``build_tables`` with 2 jobs, hydrodynamics included),
+``table_grid_points`` (sea-state nodes Hs x Tp x heading x speed, each with both thrust
+models), ``table_record_steps`` (time steps of the records summed over the nodes, over the number
+of Hs values: with a fixed record, as before the adaptive record, the steps summed over the
+(Tp, heading, speed) cases) and ``table_unconverged_nodes`` (nodes whose standard error missed
+the target at the longest record). Target (issue 16): at most 35 s.
 """
 
 from __future__ import annotations
@@ -28,7 +31,8 @@ def run() -> dict:
     return {
         "table_build_s": round(elapsed, 1),
         "table_grid_points": points,
-        "table_record_steps": int(ds["record_steps"].sum()),
+        "table_record_steps": int(ds["record_steps"].sum()) // ds.sizes["hs_m"],
+        "table_unconverged_nodes": int((ds["record_converged"] == 0).sum()),
     }
 
 

@@ -25,9 +25,9 @@ from wavefoil_routes.tables.thrust import (
     CaseInputs,
     FoilModelSpec,
     batch_standard_error,
-    realisation_components,
     case_components,
     case_thrust,
+    realisation_components,
     record_plan,
 )
 

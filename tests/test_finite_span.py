@@ -80,3 +80,45 @@ def test_bad_input():
         prandtl_lift_slope(0.0)
     with pytest.raises(UserInputError, match="span_efficiency"):
         induced_drag(0.5, 4.0, span_efficiency=1.5)
+
+
+@pytest.mark.parametrize("unsteady_lift", ["two-d", "lifting-line"])
+@pytest.mark.parametrize("large_angle", ["static", "leishman-beddoes"])
+def test_fused_step_9_equals_the_separate_span_correction(unsteady_lift, large_angle):
+    """The kernel's fused finite-span step 9 against the same correction as a separate pass
+    (unsteady_span.span_correct) over the kernel's 2-D histories, through stall, reverse
+    flow, a near-zero inflow and a dry spell."""
+    import importlib
+
+    from wavefoil_routes.foil.forces import N_ACC
+    from wavefoil_routes.foil.unsteady_span import span_correct
+
+    lb = importlib.import_module("wavefoil_routes.foil.leishman_beddoes")
+    rng = np.random.default_rng(2)
+    nt, nb = 1500, 60
+    t = np.arange(nt)[:, None] * 0.05
+    a = 0.3 * np.sin(0.8 * t + rng.uniform(0, 6, nb)) + rng.uniform(0.2, 3.0, nb) * 0.3 * np.sin(
+        2.1 * t + rng.uniform(0, 6, nb)
+    )
+    u = 5 + 1.5 * np.sin(1.1 * t + rng.uniform(0, 6, nb))
+    u[500:505, :10] = 0.05
+    q = 0.2 * np.cos(0.8 * t) * np.ones((1, nb))
+    wet = np.ones((nt, nb), bool)
+    wet[700:760, 20:30] = False
+    kw = dict(aspect_ratio=6.5, submerged=wet, pitch_rate_rad_s=q, unsteady_lift=unsteady_lift,
+              large_angle=large_angle)  # fmt: skip
+    fused = lb.leishman_beddoes(a, u, 0.05, 0.8, **kw)
+    args = lb._setup(a, u, 0.05, 0.8, "naca0015", 6.5, wet, q, None, None, None,
+                     unsteady_lift, large_angle)  # fmt: skip
+    alpha, speed, qq, has_q, w, has_wet, dt, chord, kh, inv_pia, par, data, state = args
+    prev = state.values[[lb._W, lb._Q, lb._FRESH]].copy()
+    two_d = [np.empty(alpha.shape) for _ in range(4)]
+    lb._run(lb._lb_histories, False, nb, alpha, speed, qq, int(has_q), w, int(has_wet), dt, chord,
+            np.ones(nb), np.zeros(nb), par, data.dyn, data.stat, state.values, *two_d)  # fmt: skip
+    ref = [np.empty(alpha.shape) for _ in range(4)]
+    span_correct(two_d[0], two_d[1], alpha, speed, qq, has_q, w, has_wet, dt, chord, kh, inv_pia,
+                 par[lb._PAMAX], par[lb._PUMIN], par[lb._PBL1], par[lb._PBL2], data.stat, data.h,
+                 prev[0], prev[1], prev[2], 0, *ref, np.zeros((N_ACC, 1)))  # fmt: skip
+    for name, x, y in zip("cn cc cl cd".split(), (fused.cn, fused.cc, fused.cl, fused.cd), ref,
+                          strict=True):  # fmt: skip
+        np.testing.assert_allclose(x, y, rtol=0, atol=1e-12 * np.abs(y).max(), err_msg=name)

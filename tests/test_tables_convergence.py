@@ -111,3 +111,40 @@ def test_one_whole_realisation_is_the_plain_record_mean(geom):
     assert a["n_steps"][0] == b["n_steps"][0]
     for m in (QS, LB):
         assert a["foil_thrust_n"][m][0] == pytest.approx(b["foil_thrust_n"][m][0], rel=1e-12)
+
+
+def _subset_thrust(ship, seed: int) -> dict[str, np.ndarray]:
+    """Thrust of both models on the two-seed subset, default settings but the seed."""
+    from wavefoil_routes.tables.build import hydro_grid, hydro_omega_grid
+
+    s = TablesConfig(seed=seed)
+    g = geometry_from_sections(foil_sections(ship), np.radians(ship.foils.pitch_deg))
+    out = {QS: [], LB: []}
+    for kn in SUBSET["speed_kn"]:
+        grid = hydro_grid(ship, np.array([kn * KNOT]), np.radians(SUBSET["heading_deg"]),
+                          hydro_omega_grid(s))  # fmt: skip
+        for hd in SUBSET["heading_deg"]:
+            for tp in SUBSET["tp_s"]:
+                r = case_thrust(np.array(SUBSET["hs_m"]), tp, np.radians(hd), kn * KNOT, g,
+                                grid.rao_function(kn * KNOT), s)  # fmt: skip
+                for m in (QS, LB):
+                    out[m].append(r["foil_thrust_n"][m])
+    return {m: np.concatenate(v) for m, v in out.items()}
+
+
+#: Quartering and following seas (the worst of the fixed record), beam, bow and head seas, deep
+#: stall at 6 kn and attached flow at 18 kn, moderate to high seas.
+SUBSET = {"hs_m": [3.0, 5.0, 7.0], "tp_s": [7.0, 10.0], "heading_deg": [0.0, 45.0, 135.0, 180.0],
+          "speed_kn": [6.0, 12.0, 18.0]}  # fmt: skip
+
+
+def test_two_seeds_agree_within_5_percent_at_95_percent_of_the_nodes(ship):
+    """Issue 14: two seeds (20000101 and 1) give mean thrust within 5 % at >= 95 % of the nodes
+    with |thrust| > 10 kN, for every model, on a representative subset of 72 nodes."""
+    a, b = _subset_thrust(ship, 20000101), _subset_thrust(ship, 1)
+    for m in (QS, LB):
+        big = (np.abs(a[m]) > 10e3) | (np.abs(b[m]) > 10e3)
+        rel = np.abs(a[m] - b[m]) / (0.5 * np.abs(a[m] + b[m]))
+        frac = float(np.mean(rel[big] < 0.05))
+        assert big.sum() >= 20
+        assert frac >= 0.95, f"{m}: two seeds within 5 % at {frac:.1%} of {big.sum()} nodes"

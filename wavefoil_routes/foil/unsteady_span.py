@@ -42,6 +42,8 @@ Theodorsen, T. (1935). NACA Report 496.
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numba
 import numpy as np
 
@@ -51,6 +53,7 @@ from .forces import add_step_sums
 __all__ = ["UNSTEADY_LIFT", "LARGE_ANGLE", "lifting_line_indicial", "span_correct"]
 
 
+@lru_cache(maxsize=64)
 def lifting_line_indicial(
     A1: float, A2: float, b1: float, b2: float, lift_ratio: float
 ) -> tuple[float, float, float, float]:

@@ -583,7 +583,7 @@ class TablesConfig(StrictModel):
         4, ge=2, le=100000, description="Batches before the first convergence check [-]"
     )
     record_max_factor: float = Field(
-        4.0, ge=1, le=100, description="Longest record / the record of record_peak_periods [-]"
+        2.0, ge=1, le=100, description="Longest record / the record of record_peak_periods [-]"
     )
     thrust_se_rel: float = Field(
         0.025, gt=0, le=1, description="Converged: standard error of the mean < this x |mean| [-]"

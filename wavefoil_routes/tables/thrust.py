@@ -240,7 +240,10 @@ class OneWayRunner:
         if self.run_lb:
             from ..foil.leishman_beddoes import LBState
 
+            from ..lb_constants import LBConstants
+
             self.lb_state = LBState.new(g.size * self.hs.size)
+            self.lb_constants = LBConstants.from_overrides(foil.constants)  # once, not per chunk
         chunk = min(CHUNK_STEPS, int(n_steps))
         self.gen = series_generator(comps, case.heading_rad, case.speed_m_s, g, case.rao,
                                     self.dt, chunk)  # fmt: skip
@@ -276,7 +279,7 @@ class OneWayRunner:
                 lb_stats = leishman_beddoes_stats(
                     alpha, uin, self.dt, chord, section=foil.section,
                     aspect_ratio=g.aspect_ratio, submerged=wet, pitch_rate_rad_s=qrate,
-                    constants=foil.constants, state=self.lb_state, stats=lb_stats,
+                    constants=self.lb_constants, state=self.lb_state, stats=lb_stats,
                     reynolds_number=foil.reynolds_number, unsteady_lift=foil.unsteady_lift,
                     large_angle=foil.large_angle,
                 )  # fmt: skip

@@ -2,7 +2,9 @@
 
 Pipeline (route study, sections 4.3-4.4; docs/tables.md):
 
-1. **Hydrodynamics on a master grid** (:func:`hydro_grid`), once per ship: heave and pitch RAOs
+1. **Hydrodynamics on a master grid** (:func:`hydro_grid`), once per ship and speed (one task
+   per speed on the same workers as step 3, which load their compiled kernels meanwhile): heave
+   and pitch RAOs
    with foils and the regular-wave added-resistance QTF with and without foils
    (:mod:`wavefoil_routes.seakeeping`), over the table speeds, the headings needed and
    ``n_omega_hydro`` log-spaced frequencies covering every realisation component.
@@ -12,7 +14,8 @@ Pipeline (route study, sections 4.3-4.4; docs/tables.md):
    it times the last QTF value) and the spreading quadrature ``w_d`` (one direction when
    long-crested).
 3. **Foil thrust per case** (:func:`wavefoil_routes.tables.thrust.case_thrust`), one task per
-   (Tp, heading, speed) with all Hs, run with joblib over ``jobs`` processes, or on a Dask
+   (Tp, heading, speed) with all Hs, longest first, run with joblib over ``jobs`` processes, or
+   on a Dask
    cluster (``backend="dask"``), with a tqdm progress bar. Each task's random numbers come
    from the sea state's values (:func:`wavefoil_routes.seastate.realisation.sea_state_seed`),
    so 1 and 2 jobs, or the cluster, give identical tables and a sub-grid reproduces the full

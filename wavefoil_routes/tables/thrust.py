@@ -16,19 +16,25 @@ chunk to chunk); model 1, which has no memory, is evaluated inside the kinematic
   of all sections [rad];
 * ``heave_std_m``, ``pitch_std_rad``: standard deviation of the ship's heave and pitch [m, rad].
 
-Realisations (:func:`case_components`): by default one per case, periodic on its record
-(encounter frequencies on the record's harmonics, so its second moments are exact whatever the
-seed); the record may be split into ``n_realisations`` independent realisations (children
-``SeedSequence.spawn`` of the sea state's seed), each periodic on its own part and starting the
-dynamic-stall state afresh.
+Realisations (:func:`realisation_components`): periodic on their record (encounter
+frequencies on the record's harmonics, so second moments are exact over a whole realisation
+whatever the seed); realisation ``k`` draws from child ``k`` of the sea state's seed
+(``SeedSequence.spawn``), each starting the dynamic-stall state afresh.
 
 Time base of a case (deterministic in the case's values, so any sub-grid reproduces it):
 ``dt = min(max_step_s, T_e / steps_per_encounter_period, max_semichords_per_step c_min /
 (2 (U + 2 m/s)))`` with ``T_e`` the shortest encounter period of the components up to 2.5
-omega_p, and a record of ``max(record_min_s, record_peak_periods T_ref)`` with ``T_ref = Tp``
-by default; ``record_encounter_cap`` > 1 lets ``T_ref`` be the encounter period of the spectral
-peak, up to that many Tp (long in following seas at speed; with the periodic realisation the
-accuracy does not need it, docs/tables.md section 5).
+omega_p; a realisation of ``max(record_min_s, record_peak_periods T_ref) / n_realisations``
+with ``T_ref = Tp`` by default (``record_encounter_cap`` > 1 lets ``T_ref`` be the encounter
+period of the spectral peak, up to that many Tp).
+
+Record length, per Hs (:func:`record_plan`, :func:`case_thrust`; docs/tables.md section 5): a
+realisation is split into ``record_batches`` batches; from ``record_min_batches`` on, after
+every batch, an Hs stops once the batch-means standard error of its mean thrust
+(:func:`batch_standard_error`) is below ``thrust_se_rel |mean|`` or ``thrust_se_abs_n`` for
+every model (:func:`converged`); further realisations follow up to ``record_max_factor``
+times the record. A thrust model plugs in as a batch runner (:class:`OneWayRunner`,
+:data:`BATCH_RUNNERS`).
 """
 
 from __future__ import annotations
@@ -239,7 +245,6 @@ class OneWayRunner:
         self.lb_state = None
         if self.run_lb:
             from ..foil.leishman_beddoes import LBState
-
             from ..lb_constants import LBConstants
 
             self.lb_state = LBState.new(g.size * self.hs.size)

@@ -35,8 +35,12 @@ def geom(ship):
 
 @pytest.fixture(scope="module")
 def short():
-    """Short records (about 20 peak periods) keep the cases quick."""
-    return TablesConfig(record_peak_periods=20, record_min_s=60)
+    """Short records (about 20 peak periods) keep the cases quick; one whole realisation (no
+    stop before its end, no extension), on which the periodic realisation's second moments
+    are exact."""
+    return TablesConfig(
+        record_peak_periods=20, record_min_s=60, record_min_batches=10, record_max_factor=1
+    )
 
 
 def follows_surface(omega, beta):
@@ -89,7 +93,7 @@ def test_result_does_not_depend_on_the_chunk_length(geom, short, monkeypatch):
     thrust (model 2 carries its state from chunk to chunk)."""
     args = (np.array([2.0, 4.0]), 9.0, np.pi, 9 * KNOT, geom, follows_surface, short)
     a = case_thrust(*args)
-    assert a["n_steps"] > 1000
+    assert np.all(a["n_steps"] > 1000)
     monkeypatch.setattr(thrust, "CHUNK_STEPS", 500)
     b = case_thrust(*args)
     for model in (QS, LB):

@@ -2,7 +2,9 @@
 
 Pipeline (route study, sections 4.3-4.4; docs/tables.md):
 
-1. **Hydrodynamics on a master grid** (:func:`hydro_grid`), once per ship: heave and pitch RAOs
+1. **Hydrodynamics on a master grid** (:func:`hydro_grid`), once per ship and speed (one task
+   per speed on the same workers as step 3, which load their compiled kernels meanwhile): heave
+   and pitch RAOs
    with foils and the regular-wave added-resistance QTF with and without foils
    (:mod:`wavefoil_routes.seakeeping`), over the table speeds, the headings needed and
    ``n_omega_hydro`` log-spaced frequencies covering every realisation component.
@@ -12,7 +14,8 @@ Pipeline (route study, sections 4.3-4.4; docs/tables.md):
    it times the last QTF value) and the spreading quadrature ``w_d`` (one direction when
    long-crested).
 3. **Foil thrust per case** (:func:`wavefoil_routes.tables.thrust.case_thrust`), one task per
-   (Tp, heading, speed) with all Hs, run with joblib over ``jobs`` processes, or on a Dask
+   (Tp, heading, speed) with all Hs, longest first, run with joblib over ``jobs`` processes, or
+   on a Dask
    cluster (``backend="dask"``), with a tqdm progress bar. Each task's random numbers come
    from the sea state's values (:func:`wavefoil_routes.seastate.realisation.sea_state_seed`),
    so 1 and 2 jobs, or the cluster, give identical tables and a sub-grid reproduces the full
@@ -27,6 +30,8 @@ from __future__ import annotations
 
 import json
 import time
+import warnings
+from contextlib import contextmanager
 from dataclasses import dataclass
 from datetime import datetime, timezone
 from pathlib import Path
@@ -42,7 +47,7 @@ from ..registry import THRUST_MODELS, TWO_WAY
 from ..seastate.spectrum import pierson_moskowitz, spreading_quadrature
 from .lookup import fold_heading
 from .store import CONVENTIONS, TABLES_VERSION, table_path, tables_key, write_atomic
-from .thrust import FoilModelSpec, case_thrust
+from .thrust import FoilModelSpec, case_thrust, record_plan
 from .variables import table_dataset
 
 __all__ = [
@@ -264,6 +269,8 @@ def _run_task(args):
 
         m3 = case_thrust_two_way(hs, tp, head, speed, geom, two_way, settings, foil)
         r["foil_thrust_n"][TWO_WAY.name] = m3["foil_thrust_n"]
+        # model 3 runs the fixed record of time_base, not the batches: no batch-means SE
+        r["foil_thrust_se_n"][TWO_WAY.name] = np.full(np.shape(m3["foil_thrust_n"]), np.nan)
     return r
 
 
@@ -276,6 +283,37 @@ def _two_way_context(ship: ShipConfig, models: tuple[str, ...]):
     return two_way_context(ship)
 
 
+def _warm_kernels() -> None:
+    """Load the compiled foil kernels (numba's on-disk cache) in this process, on a two-step
+    record, so a worker does it while the hydrodynamics are computed, not in its first case."""
+    from ..foil.kinematics import geometry_from_sections, inflow
+    from ..foil.leishman_beddoes import leishman_beddoes_stats
+
+    a = np.zeros((2, 1))
+    leishman_beddoes_stats(a, a + 5.0, 0.1, 1.0, aspect_ratio=6.0, submerged=a == 0,
+                           pitch_rate_rad_s=a)  # fmt: skip
+    del inflow, geometry_from_sections
+
+
+def _hydro_speed(args) -> HydroGrid:
+    """The master-grid hydrodynamics at one speed (one task of the build), then the kernels
+    warmed (:func:`_warm_kernels`)."""
+    ship, speed, head, omega = args
+    grid = hydro_grid(ship, np.array([speed]), head, omega)
+    _warm_kernels()
+    return grid
+
+
+def _stack(grids: list[HydroGrid]) -> HydroGrid:
+    """One grid from per-speed grids (in speed order)."""
+    cat = lambda name: np.concatenate([getattr(g, name) for g in grids], axis=0)  # noqa: E731
+    g0 = grids[0]
+    return HydroGrid(
+        cat("speed_m_s"), g0.heading_rad, g0.omega_rad_s, cat("heave"), cat("pitch"),
+        cat("qtf"), cat("qtf_foils"),
+    )  # fmt: skip
+
+
 def _speed_slice(grid: HydroGrid, i: int) -> HydroGrid:
     """The grid at one speed (what a task needs; small to send to a worker)."""
     s = slice(i, i + 1)
@@ -285,20 +323,26 @@ def _speed_slice(grid: HydroGrid, i: int) -> HydroGrid:
     )  # fmt: skip
 
 
-def _task_results(args: list, jobs: int, backend: str, scheduler: str | None):
-    """Results of ``_run_task`` for every task, in task order, from the chosen executor."""
+@contextmanager
+def _executor(jobs: int, backend: str, scheduler: str | None):
+    """``run(fn, args) -> iterator of fn(a)`` in task order, on the chosen executor; the same
+    workers serve every call inside the ``with`` (so the hydrodynamics tasks warm them)."""
     from joblib import Parallel, delayed, parallel_config
+
+    def over(par):
+        return lambda fn, args: par(delayed(fn)(a) for a in args)
 
     if backend == "dask":
         from .._cluster import dask_client
 
         with dask_client(scheduler), parallel_config(backend="dask", n_jobs=-1):
-            yield from Parallel(return_as="generator")(delayed(_run_task)(a) for a in args)
+            with Parallel(return_as="generator") as par:
+                yield over(par)
     elif jobs == 1:
-        yield from (_run_task(a) for a in args)
+        yield lambda fn, args: (fn(a) for a in args)
     else:
-        par = Parallel(n_jobs=jobs, backend="loky", return_as="generator")
-        yield from par(delayed(_run_task)(a) for a in args)
+        with Parallel(n_jobs=jobs, backend="loky", return_as="generator") as par:
+            yield over(par)
 
 
 def build_tables(
@@ -336,11 +380,6 @@ def build_tables(
     xarray.Dataset
         The table (layout in :mod:`wavefoil_routes.tables.store`).
     """
-    from tqdm.auto import tqdm
-
-    from .._version import __version__
-    from .store import ship_hash
-
     settings = settings or TablesConfig()
     if ship.foils is None:
         raise UserInputError(f"{ship.name}: the ship config has no 'foils' section")
@@ -349,14 +388,29 @@ def build_tables(
     if backend not in BACKENDS:
         raise UserInputError(f"unknown backend '{backend}' (valid: {', '.join(BACKENDS)})")
     t0 = time.perf_counter()
+    speeds = np.asarray(settings.speed_kn, float) * KNOT
+    omega = hydro_omega_grid(settings)
+    with _executor(jobs, backend, scheduler) as run:
+        head_h = _hydro_headings(settings)
+        grid = _stack(list(run(_hydro_speed, [(ship, v, head_h, omega) for v in speeds])))
+        ds = _build_cases(ship, settings, models, grid, run, progress, t0, jobs)
+    return ds
+
+
+def _build_cases(ship, settings, models, grid, run, progress, t0, jobs) -> xr.Dataset:
+    """The thrust tasks of :func:`build_tables` on ``run`` (:func:`_executor`) and the Dataset."""
+    from tqdm.auto import tqdm
+
+    from .._version import __version__
+    from .store import ship_hash
+
     hs = np.asarray(settings.hs_m, float)
     tp = np.asarray(settings.tp_s, float)
     head_deg = np.asarray(settings.heading_deg, float)
     spd_kn = np.asarray(settings.speed_kn, float)
     speeds = spd_kn * KNOT
     heads = np.radians(head_deg)
-    omega = hydro_omega_grid(settings)
-    grid = hydro_grid(ship, speeds, _hydro_headings(settings), omega)
+    omega = grid.omega_rad_s
     geom = _geometry(ship)
     foil = _foil_spec(ship)
 
@@ -377,41 +431,63 @@ def build_tables(
             iv,
             (hs, tp[it], heads[ib], speeds[iv], geom, slices[iv], settings, foil, models, two_way),
         )
-        for iv in range(speeds.size)[::-1]  # fast speeds (shortest steps) first
+        for iv in range(speeds.size)
         for ib in range(heads.size)
         for it in range(tp.size)
     ]
+    # longest first (steps of the shortest record), so that no long case is left for the end
+    chord_min = float(geom.chord_m.min())
+    cost = [
+        -record_plan(tp[it], float(fold_heading(heads[ib])), speeds[iv], chord_min, settings)[1][-1]
+        for it, ib, iv, _ in tasks
+    ]
+    tasks = [tasks[i] for i in np.argsort(cost, kind="stable")]
     bar = tqdm(total=len(tasks), desc=f"tables {ship.name}", unit="sea state", disable=not progress)
     results = []
-    for r in _task_results([t[3] for t in tasks], jobs, backend, scheduler):
+    for r in run(_run_task, [t[3] for t in tasks]):
         results.append(r)
         bar.update()
     bar.close()
 
     shape4 = (hs.size, tp.size, heads.size, speeds.size)
     thrust = np.zeros((len(models),) + shape4)
+    thrust_se = np.zeros((len(models),) + shape4)
     stat_names = (
         "emerged_time_frac", "aoa_mean_rad", "aoa_std_rad", "aoa_abs_max_rad", "heave_std_m",
         "pitch_std_rad",
     )  # fmt: skip
     stats = {k: np.zeros(shape4) for k in stat_names}
     dt = np.zeros(shape4[1:])
-    nsteps = np.zeros(shape4[1:], dtype=np.int64)
+    nsteps = np.zeros(shape4, dtype=np.int64)
+    conv = np.zeros(shape4, dtype=np.int8)
     for (it, ib, iv, _), r in zip(tasks, results, strict=True):
         for im, m in enumerate(models):
             thrust[im, :, it, ib, iv] = r["foil_thrust_n"][m]
+            thrust_se[im, :, it, ib, iv] = r["foil_thrust_se_n"][m]
         for k in stat_names:
             stats[k][:, it, ib, iv] = r[k]
         dt[it, ib, iv] = r["dt_s"]
-        nsteps[it, ib, iv] = r["n_steps"]
+        nsteps[:, it, ib, iv] = r["n_steps"]
+        conv[:, it, ib, iv] = r["converged"]
+    n_open = int(conv.size - conv.sum())
+    if n_open and settings.record_max_factor > 1:
+        warnings.warn(
+            f"tables {ship.name}: {n_open} of {conv.size} sea states did not converge within "
+            f"the longest record ({settings.record_max_factor:g} x {settings.record_peak_periods:g}"
+            " peak periods); record_converged = 0 marks them, foil_thrust_se_n gives their "
+            "standard error",
+            stacklevel=2,
+        )
 
     values = {
         "foil_thrust_n": thrust,
         **stats,
         "added_resistance_per_hs2": raw,
         "added_resistance_foils_per_hs2": raw_f,
+        "foil_thrust_se_n": thrust_se,
         "record_dt_s": dt,
         "record_steps": nsteps,
+        "record_converged": conv,
     }
     ds = table_dataset(
         values,
@@ -430,6 +506,7 @@ def build_tables(
             "conventions": CONVENTIONS,
             "created_utc": datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
             "build_seconds": round(time.perf_counter() - t0, 2),
+            "record_unconverged_nodes": n_open,
             "jobs": int(jobs),
         },
     )
@@ -506,9 +583,10 @@ def direct_sea_state(
         np.array([hs_m]), tp_s, beta, speed_m_s, _geometry(ship), grid, settings,
         _foil_spec(ship), models, _two_way_context(ship, models),
     ))  # fmt: skip
-    out = {"foil_thrust_n": {m: float(v[0]) for m, v in r["foil_thrust_n"].items()}}
+    per_model = ("foil_thrust_n", "foil_thrust_se_n")
+    out = {k: {m: float(v[0]) for m, v in r[k].items()} for k in per_model}
     for k, v in r.items():
-        if k != "foil_thrust_n":
+        if k not in per_model:
             out[k] = float(np.asarray(v).ravel()[0])
     for key, q in (("added_resistance_n", grid.qtf), ("added_resistance_foils_n", grid.qtf_foils)):
         per = irregular_added_resistance(

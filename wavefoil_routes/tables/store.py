@@ -51,8 +51,9 @@ CONVENTIONS = (
 #: member tables, :func:`wavefoil_routes.study.ensemble.tables_cache_dir`), so tables built by
 #: older code are never reused from a cache. Files made before it existed carry none.
 #: History: 1 = the issue-14 foil models (finite-span correction, lifting-line lag of L-B), the
-#: shipped tables of commit 0858ad1.
-TABLES_VERSION = 1
+#: shipped tables of commit 0858ad1; 2 = the adaptive record (foil_thrust_se_n, record_steps,
+#: record_converged) and model 3 (two-way) in the tables.
+TABLES_VERSION = 2
 
 #: Ship-config keys that do not change the physics (excluded from the table key).
 _NON_PHYSICS = ("description", "source")

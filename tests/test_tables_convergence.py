@@ -1,0 +1,176 @@
+"""Adaptive record length of the tables (issue 14 item 5): batch means and the stopping rule.
+
+Expected values are independent of the code under test: the standard error of a mean of
+independent batches is ``stdev / sqrt(k)`` (``statistics.stdev``); the stopping rule is checked
+at its two limits (a target every node meets at once, and one no node can meet); the record of
+an Hs does not depend on the other Hs of its case (the Hs of a case share the realisations,
+each Hs stops on its own); the realisations are those of :func:`case_components` (so a node
+that runs one whole realisation has the record of earlier builds); a node that runs exactly the
+realisation's record has its plain record mean (no batching in it).
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+
+import numpy as np
+import pytest
+
+from wavefoil_routes.config import TablesConfig
+from wavefoil_routes.constants import KNOT
+from wavefoil_routes.foil.geometry import foil_sections
+from wavefoil_routes.foil.kinematics import geometry_from_sections
+from wavefoil_routes.tables.thrust import (
+    CaseInputs,
+    FoilModelSpec,
+    batch_standard_error,
+    case_components,
+    case_thrust,
+    realisation_components,
+    record_plan,
+)
+
+QS, LB = "quasi-static", "leishman-beddoes"
+
+
+@pytest.fixture(scope="module")
+def geom(ship):
+    return geometry_from_sections(foil_sections(ship), np.radians(ship.foils.pitch_deg))
+
+
+def heaving(omega, beta):
+    """A ship that follows the surface in heave (RAO 1): the foils move with the waves."""
+    return np.ones(np.shape(omega), complex), np.zeros(np.shape(omega), complex)
+
+
+def _short(**kw):
+    return TablesConfig(record_peak_periods=20, record_min_s=60, **kw)
+
+
+def test_batch_standard_error_is_stdev_over_root_k():
+    rng = np.random.default_rng(3)
+    x = rng.normal(size=(7, 3))
+    want = [statistics.stdev(x[:, j]) / math.sqrt(7) for j in range(3)]
+    np.testing.assert_allclose(batch_standard_error(x), want, rtol=1e-12)
+    assert np.all(np.isnan(batch_standard_error(x[:1])))
+
+
+def test_an_easy_target_stops_at_the_shortest_record(geom):
+    s = _short(thrust_se_abs_n=1e9)
+    _, edges, _, k_min, _ = record_plan(9.0, np.pi, 9 * KNOT, float(geom.chord_m.min()), s)
+    r = case_thrust(np.array([0.0, 2.0, 4.0]), 9.0, np.pi, 9 * KNOT, geom, heaving, s)
+    assert r["n_steps"].tolist() == [edges[1], edges[k_min], edges[k_min]]  # calm: one batch
+    assert r["converged"].all()
+    assert r["foil_thrust_se_n"][LB][0] == 0.0
+
+
+def test_an_impossible_target_runs_to_the_longest_record(geom):
+    s = _short(thrust_se_rel=1e-9, thrust_se_abs_n=0.0, record_max_factor=2)
+    _, edges, per, _, k_max = record_plan(9.0, np.pi, 9 * KNOT, float(geom.chord_m.min()), s)
+    assert k_max == 2 * per
+    r = case_thrust(np.array([2.0, 4.0]), 9.0, np.pi, 9 * KNOT, geom, heaving, s)
+    assert r["n_steps"].tolist() == [2 * edges[-1]] * 2
+    assert not r["converged"].any()
+    for m in (QS, LB):
+        assert np.all(r["foil_thrust_se_n"][m] > 0)
+
+
+def test_each_hs_stops_on_its_own(geom):
+    """The thrust and record of Hs 4 m are the same alone and with other Hs in the case."""
+    s = _short()
+    both = case_thrust(np.array([1.0, 4.0]), 9.0, 0.75 * np.pi, 12 * KNOT, geom, heaving, s)
+    alone = case_thrust(np.array([4.0]), 9.0, 0.75 * np.pi, 12 * KNOT, geom, heaving, s)
+    assert both["n_steps"][1] == alone["n_steps"][0]
+    for m in (QS, LB):
+        assert both["foil_thrust_n"][m][1] == pytest.approx(alone["foil_thrust_n"][m][0],
+                                                            rel=1e-12)  # fmt: skip
+        assert both["foil_thrust_se_n"][m][1] == pytest.approx(
+            alone["foil_thrust_se_n"][m][0], rel=1e-9
+        )
+
+
+@pytest.mark.parametrize("realisation", ["periodic", "random-frequency"])
+def test_realisations_are_those_of_a_fixed_record(geom, realisation):
+    s = _short(realisation=realisation, n_realisations=4)
+    case = CaseInputs(9.0, np.pi, 6.0, geom, heaving, s, FoilModelSpec())
+    ref = case_components(9.0, np.pi, 6.0, 300.0, s)
+    for k in range(4):
+        b = realisation_components(case, k, 300.0)
+        for name in ("omega", "amplitude", "phase", "dtheta"):
+            np.testing.assert_array_equal(getattr(b, name), getattr(ref[k], name))
+
+
+def test_one_whole_realisation_is_the_plain_record_mean(geom):
+    """Stopping after exactly one realisation (10 batches) gives the mean of the unbatched
+    record (one batch of the whole realisation): the batching does not change the value."""
+    s = _short(thrust_se_abs_n=1e9, record_min_batches=10)
+    one = _short(thrust_se_abs_n=1e9, record_batches=2, record_min_batches=2)
+    args = (np.array([3.0]), 9.0, 0.75 * np.pi, 12 * KNOT, geom, heaving)
+    a, b = case_thrust(*args, s), case_thrust(*args, one)
+    assert a["n_steps"][0] == b["n_steps"][0]
+    for m in (QS, LB):
+        assert a["foil_thrust_n"][m][0] == pytest.approx(b["foil_thrust_n"][m][0], rel=1e-12)
+
+
+def _subset_thrust(ship, seed: int) -> dict[str, np.ndarray]:
+    """Thrust and its standard error of both models on the two-seed subset, default settings
+    but the seed."""
+    from wavefoil_routes.tables.build import hydro_grid, hydro_omega_grid
+
+    s = TablesConfig(seed=seed)
+    g = geometry_from_sections(foil_sections(ship), np.radians(ship.foils.pitch_deg))
+    out = {k: [] for k in (QS, LB, QS + " se", LB + " se")}
+    for kn in SUBSET["speed_kn"]:
+        grid = hydro_grid(ship, np.array([kn * KNOT]), np.radians(SUBSET["heading_deg"]),
+                          hydro_omega_grid(s))  # fmt: skip
+        for hd in SUBSET["heading_deg"]:
+            for tp in SUBSET["tp_s"]:
+                r = case_thrust(np.array(SUBSET["hs_m"]), tp, np.radians(hd), kn * KNOT, g,
+                                grid.rao_function(kn * KNOT), s)  # fmt: skip
+                for m in (QS, LB):
+                    out[m].append(r["foil_thrust_n"][m])
+                    out[m + " se"].append(r["foil_thrust_se_n"][m])
+    return {m: np.concatenate(v) for m, v in out.items()}
+
+
+#: Quartering and following seas (the worst of the fixed record), beam, bow and head seas, deep
+#: stall at 6 kn and attached flow at 18 kn, moderate to high seas.
+SUBSET = {"hs_m": [3.0, 5.0, 7.0], "tp_s": [7.0, 10.0], "heading_deg": [0.0, 45.0, 135.0, 180.0],
+          "speed_kn": [6.0, 12.0, 18.0]}  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def two_seeds(ship):
+    return _subset_thrust(ship, 20000101), _subset_thrust(ship, 1)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="issue 14: with the default record (250-500 Tp) two seeds agree within 5 % at 91.3 % "
+    "(model 1) / 92.7 % (model 2) of the 4061 / 3555 nodes > 10 kN of the full grid (was 82 / "
+    "67 % with the fixed 250 Tp), 80 % / 83 % on this subset (following and quartering seas, "
+    "6 kn); docs/tables.md section 5",
+)
+def test_two_seeds_agree_within_5_percent_at_95_percent_of_the_nodes(two_seeds):
+    """Issue 14: two seeds (20000101 and 1) give mean thrust within 5 % at >= 95 % of the nodes
+    with |thrust| > 10 kN, for every model, on a representative subset of 72 nodes."""
+    a, b = two_seeds
+    for m in (QS, LB):
+        big = (np.abs(a[m]) > 10e3) | (np.abs(b[m]) > 10e3)
+        rel = np.abs(a[m] - b[m]) / (0.5 * np.abs(a[m] + b[m]))
+        frac = float(np.mean(rel[big] < 0.05))
+        assert big.sum() >= 20
+        assert frac >= 0.95, f"{m}: two seeds within 5 % at {frac:.1%} of {big.sum()} nodes"
+
+
+def test_the_standard_error_covers_the_seed_difference(two_seeds):
+    """The batch-means standard errors are not too small: two independent seeds differ by less
+    than 2.58 sqrt(SE_1^2 + SE_2^2) (99 % of a normal difference) at >= 95 % of the nodes."""
+    a, b = two_seeds
+    for m in (QS, LB):
+        big = (np.abs(a[m]) > 10e3) | (np.abs(b[m]) > 10e3)
+        z = np.abs(a[m] - b[m]) / np.hypot(a[m + " se"], b[m + " se"])
+        assert np.mean(z[big] < 2.58) >= 0.95, (
+            f"{m}: |z| quantiles {np.quantile(z[big], [0.5, 0.9])}"
+        )

@@ -93,9 +93,10 @@ def test_modal_steps(cargo):
 @pytest.fixture(scope="module")
 def models_2_3(cargo):
     """Case vessel, Tp 9.1 s, head seas, 12 kn, Hs 0.5 and 3.5 m; the tables' realisation on a
-    shorter record (60 Tp) for the test's time."""
+    shorter record (60 Tp) for the test's time, model 2 on that whole record (the fixed record
+    model 3 runs: every batch of the one realisation, no early stop)."""
     ship, ctx = cargo
-    s = TablesConfig(record_peak_periods=60)
+    s = TablesConfig(record_peak_periods=60, record_min_batches=10, record_max_factor=1)
     hs = np.array([0.5, 3.5])
     geom, foil = _geometry(ship), _foil_spec(ship)
     grid = hydro_grid(ship, np.array([12 * KNOT]), np.array([np.pi]), hydro_omega_grid(s))

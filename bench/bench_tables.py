@@ -23,7 +23,8 @@ def run() -> dict:
     ship = load_ship(REPO / "configs" / "ship" / "general_cargo.yaml")
     settings = TablesConfig()
     t0 = time.perf_counter()
-    ds = build_tables(ship, settings, jobs=2, progress=False)
+    models = ("quasi-static", "leishman-beddoes")  # models 1 + 2 (model 3: bench_model3.py)
+    ds = build_tables(ship, settings, jobs=2, progress=False, models=models)
     elapsed = time.perf_counter() - t0
     points = int(
         ds.sizes["hs_m"] * ds.sizes["tp_s"] * ds.sizes["heading_deg"] * ds.sizes["speed_kn"]

@@ -1086,7 +1086,7 @@ def paired_power_differences(
         for a, b in zip(powers[:-1], powers[1:], strict=True):
             ga = g[g.brake_power_kw == float(a)].set_index("voyage")
             gb = g[g.brake_power_kw == float(b)].set_index("voyage")
-            j = ga.join(gb, how="inner", lsuffix="_a", rsuffix="_b")
+            j = ga.merge(gb, how="inner", left_index=True, right_index=True, suffixes=("_a", "_b"))
             j = j[j.start_time_utc_a == j.start_time_utc_b]
             d = (j.saving_pct_a - j.saving_pct_b).to_numpy(dtype=float)
             if d.size < 2:

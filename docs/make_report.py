@@ -644,18 +644,14 @@ def section_s175_headings(rep: Report) -> None:
     )
     from wavefoil_routes.seakeeping.strip_theory import solve_motions, strip_model
     from wavefoil_routes.seastate.spectrum import pierson_moskowitz
-    from wavefoil_routes.ship.hull import hull_from_offsets
+    from wavefoil_routes.ship.hull import hull_from_offsets, offsets_from_stations
 
     val = ROOT / "tests" / "data" / "hydro" / "validation"
     off = pd.read_csv(val / "s175_shipx_offsets.csv", comment="#")
     ref = pd.read_csv(val / "s175_veres_gb_added_resistance.csv", comment="#")
-    zs = np.linspace(0.0, 11.0, 45)
-    parts = []
-    for _, st in off.groupby("station"):  # the run's sections on common waterlines 0-11 m
-        st = st.sort_values("z_m")
-        y = np.interp(zs, st.z_m, st.y_m, left=0.0)
-        parts.append(pd.DataFrame({"x_m": st.x_m.iloc[0] + 87.5, "z_m": zs, "half_breadth_m": y}))
-    model = strip_model(hull_from_offsets(pd.concat(parts), 9.5, 175.0), 42.0, rho=1025.0, g=9.81)
+    off = off.assign(x_m=off.x_m + 87.5)  # from midship to the AP
+    offsets = offsets_from_stations(off, np.linspace(0.0, 11.0, 45))  # waterlines 0-11 m
+    model = strip_model(hull_from_offsets(offsets, 9.5, 175.0), 42.0, rho=1025.0, g=9.81)
     omega = np.linspace(0.2, 2.0, 181)
     spec = pierson_moskowitz(omega, 1.0, 11.0)
     norm = 1025.0 * 9.81 * 25.4**2 / 175.0

@@ -21,7 +21,7 @@ from wavefoil_routes.seakeeping.added_resistance import (
     pressure_integration,
 )
 from wavefoil_routes.seakeeping.strip_theory import ship_strip_model, solve_motions, strip_model
-from wavefoil_routes.ship.hull import Hull, hull_from_offsets
+from wavefoil_routes.ship.hull import Hull, hull_from_offsets, offsets_from_stations
 
 HEADINGS_DEG = [0.0, 30.0, 60.0, 90.0, 120.0, 150.0, 180.0]
 
@@ -421,13 +421,9 @@ def s175(reference):
     import pandas as pd
 
     off = pd.read_csv(reference / "hydro/validation/s175_shipx_offsets.csv", comment="#")
-    zs = np.linspace(0.0, 11.0, 45)
-    parts = []
-    for _, st in off.groupby("station"):
-        st = st.sort_values("z_m")
-        y = np.interp(zs, st.z_m, st.y_m, left=0.0)
-        parts.append(pd.DataFrame({"x_m": st.x_m.iloc[0] + 87.5, "z_m": zs, "half_breadth_m": y}))
-    hull = hull_from_offsets(pd.concat(parts), 9.5, 175.0)
+    off = off.assign(x_m=off.x_m + 87.5)  # from midship to the AP
+    offsets = offsets_from_stations(off, np.linspace(0.0, 11.0, 45))  # waterlines 0-11 m
+    hull = hull_from_offsets(offsets, 9.5, 175.0)
     return strip_model(hull, 42.0, rho=1025.0, g=9.81)
 
 

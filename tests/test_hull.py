@@ -171,3 +171,28 @@ def test_offsets_file_in_ship_config(tmp_path, cargo_yaml):
     hs = hydrostatics(hull_from_config(ship.hull, ship.name))
     assert hs["volume_m3"] == pytest.approx(10000.0, rel=1e-9)
     assert hs["waterplane_area_m2"] == pytest.approx(2000.0, rel=1e-9)
+
+
+def test_offsets_from_stations_puts_stations_on_common_waterlines():
+    """Station-by-station section points (as a lines plan gives them) on common waterlines: a
+    box section given by its corners comes out at its full half-breadth at every waterline
+    from its lowest point up, and 0 below a raised keel point (linear interpolation, the
+    geometry of a straight side)."""
+    import pandas as pd
+
+    from wavefoil_routes.ship.hull import OFFSETS_COLUMNS, offsets_from_stations
+
+    points = pd.DataFrame({
+        "station": [1, 1, 2, 2, 2],
+        "x_m": [10.0, 10.0, 0.0, 0.0, 0.0],
+        "z_m": [0.0, 6.0, 1.0, 3.0, 5.0],
+        "y_m": [4.0, 4.0, 0.0, 2.0, 2.0],
+    })  # fmt: skip
+    zs = np.array([0.0, 0.5, 2.0, 4.0, 6.0])
+    out = offsets_from_stations(points, zs)
+    assert tuple(out.columns) == OFFSETS_COLUMNS
+    box = out[out.x_m == 10.0]
+    np.testing.assert_array_equal(box.half_breadth_m, 4.0)
+    v = out[out.x_m == 0.0].set_index("z_m").half_breadth_m
+    assert v[0.0] == 0.0 and v[0.5] == 0.0  # below the station's lowest point
+    assert v[2.0] == 1.0 and v[4.0] == 2.0 and v[6.0] == 2.0  # straight flank, held at the top

@@ -38,7 +38,7 @@ from wavefoil_routes.seakeeping.added_resistance import (
 from wavefoil_routes.seakeeping.results import plot_fig7
 from wavefoil_routes.seakeeping.strip_theory import solve_motions, strip_model
 from wavefoil_routes.seastate.spectrum import pierson_moskowitz
-from wavefoil_routes.ship.hull import hull_from_offsets, hydrostatics
+from wavefoil_routes.ship.hull import hull_from_offsets, hydrostatics, offsets_from_stations
 
 __all__ = ["make_figures"]
 
@@ -153,13 +153,9 @@ def _s175(data: Path, out: Path) -> None:
 
     off = pd.read_csv(data / "s175_shipx_offsets.csv", comment="#")
     ref = pd.read_csv(data / "s175_veres_gb_added_resistance.csv", comment="#")
-    zs = np.linspace(0.0, 11.0, 45)
-    parts = []
-    for _, st in off.groupby("station"):
-        st = st.sort_values("z_m")
-        y = np.interp(zs, st.z_m, st.y_m, left=0.0)
-        parts.append(pd.DataFrame({"x_m": st.x_m.iloc[0] + 87.5, "z_m": zs, "half_breadth_m": y}))
-    m = strip_model(hull_from_offsets(pd.concat(parts), 9.5, 175.0), 42.0, rho=1025.0, g=9.81)
+    off = off.assign(x_m=off.x_m + 87.5)  # from midship to the AP
+    offsets = offsets_from_stations(off, np.linspace(0.0, 11.0, 45))  # waterlines 0-11 m
+    m = strip_model(hull_from_offsets(offsets, 9.5, 175.0), 42.0, rho=1025.0, g=9.81)
     length, norm = 175.0, 1025.0 * 9.81 * 25.4**2 / 175.0
     omega = np.linspace(0.3, 2.0, 300)
     lam = 2 * np.pi * 9.81 / omega**2 / length

@@ -38,6 +38,7 @@ __all__ = [
     "Hull",
     "parametric_hull",
     "hull_from_offsets",
+    "offsets_from_stations",
     "read_offsets",
     "wigley_offsets",
     "hull_from_config",
@@ -356,6 +357,31 @@ def wigley_offsets(
             "half_breadth_m": np.clip(y, 0.0, None).ravel(),
         }
     )
+
+
+def offsets_from_stations(points: pd.DataFrame, waterlines_z_m: NDArray) -> pd.DataFrame:
+    """An offsets table (:data:`OFFSETS_COLUMNS`) from section points given station by station.
+
+    A lines plan or a seakeeping code's export gives each station its own points; the strip
+    theory needs stations x common waterlines. Each station's half-breadths are interpolated
+    linearly onto ``waterlines_z_m``, zero below its lowest point (a rising keel line) and held
+    at its highest point above it.
+
+    Parameters
+    ----------
+    points
+        Columns ``station``, ``x_m`` (one value per station), ``z_m`` above the baseline and
+        ``y_m`` (half-breadth). [-, m, m, m]
+    waterlines_z_m
+        Common waterlines, increasing, from the baseline (0) to at least the draught. [m]
+    """
+    zs = np.asarray(waterlines_z_m, dtype=float)
+    parts = []
+    for _, st in points.groupby("station", sort=True):
+        st = st.sort_values("z_m")
+        y = np.interp(zs, st["z_m"].to_numpy(), st["y_m"].to_numpy(), left=0.0)
+        parts.append(pd.DataFrame({"x_m": st["x_m"].iloc[0], "z_m": zs, "half_breadth_m": y}))
+    return pd.concat(parts, ignore_index=True)
 
 
 def hull_from_offsets(

@@ -116,6 +116,27 @@ def test_build_selects_thrust_models(built, capsys, tmp_path):
     assert "up to date" in capsys.readouterr().out
 
 
+def test_build_rebuilds_tables_of_another_tables_version(built, capsys, tmp_path):
+    """A table file whose name matches (same ship and settings) but that older code built (its
+    tables_version attribute differs from TABLES_VERSION) is rebuilt, not reported up to date."""
+    from wavefoil_routes.tables.store import TABLES_VERSION
+
+    ship, _, settings = built
+    base = ["tables", "build", str(ship), "--out", str(tmp_path), "--jobs", "1", "--quiet",
+            "--settings", str(settings), "--thrust-model", "quasi-static"]  # fmt: skip
+    assert main(base) == 0
+    (f,) = tmp_path.glob("general_cargo_*.nc")
+    with xr.open_dataset(f) as ds:
+        old = ds.load()
+    old.attrs["tables_version"] = TABLES_VERSION - 1
+    old.to_netcdf(f)
+    capsys.readouterr()
+    assert main(base) == 0
+    assert "built" in capsys.readouterr().out
+    with xr.open_dataset(f) as ds:
+        assert int(ds.attrs["tables_version"]) == TABLES_VERSION
+
+
 def test_show_outside_the_grid_and_missing_tables_exit_2(built, capsys, tmp_path):
     ship, d, settings = built
     rc = main(["tables", "show", str(ship), "--hs-m", "5", "--tables", str(d), "--settings",

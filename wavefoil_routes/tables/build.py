@@ -531,10 +531,11 @@ def ensure_tables(
     path : pathlib.Path
         The table file.
     built : bool
-        False when an up-to-date file (same ship physics and settings) was found.
+        False when an up-to-date file (same ship physics and settings, the thrust models asked
+        for, this code's ``TABLES_VERSION``) was found.
     """
     path = table_path(ship, out_dir, settings)
-    if path.is_file() and not force and _has_models(path, models):
+    if path.is_file() and not force and _is_current(path, models):
         return path, False
     ds = build_tables(
         ship, settings, jobs=jobs, progress=progress, backend=backend, scheduler=scheduler,
@@ -543,13 +544,17 @@ def ensure_tables(
     return write_atomic(ds, path), True
 
 
-def _has_models(path: Path, models: tuple[str, ...]) -> bool:
-    """Whether the table file at ``path`` holds every one of ``models``."""
+def _is_current(path: Path, models: tuple[str, ...]) -> bool:
+    """Whether the table file at ``path`` holds every one of ``models`` and was built by code of
+    this :data:`~.store.TABLES_VERSION` (the file name's key covers ship and settings, not the
+    code, so a file of older physics is rebuilt rather than reused)."""
+    from .store import tables_version
     from .variables import THRUST_MODEL_DIM
 
     with xr.open_dataset(path) as ds:
         have = {str(m) for m in ds[THRUST_MODEL_DIM].values}
-    return set(models) <= have
+        version = tables_version(ds.attrs)
+    return set(models) <= have and version == TABLES_VERSION
 
 
 def direct_sea_state(

@@ -55,6 +55,15 @@ def two_way_context(ship: ShipConfig) -> TwoWayContext:
     return TwoWayContext(model=model, fit=fit_radiation(model))
 
 
+def foil_options(foil: FoilModelSpec, settings: TablesConfig) -> FoilOptions:
+    """The coupled loop's L-B foil options from the tables' foil spec and settings."""
+    return FoilOptions(
+        section=foil.section, reynolds_number=foil.reynolds_number, constants=foil.constants,
+        unsteady_lift=foil.unsteady_lift, large_angle=foil.large_angle,
+        emergence_depth_m=settings.emergence_depth_m,
+    )  # fmt: skip
+
+
 def case_thrust_two_way(
     hs_m: NDArray,
     tp_s: float,
@@ -81,11 +90,7 @@ def case_thrust_two_way(
     dt, n_steps = time_base(tp_s, beta0, speed_m_s, float(g.chord_m.min()), settings)
     steps_each = int(math.ceil(n_steps / settings.n_realisations))
     n_start = int(math.ceil(START_S / dt))
-    opts = FoilOptions(
-        section=foil.section, reynolds_number=foil.reynolds_number, constants=foil.constants,
-        unsteady_lift=foil.unsteady_lift, large_angle=foil.large_angle,
-        force_model="leishman-beddoes", emergence_depth_m=settings.emergence_depth_m,
-    )  # fmt: skip
+    opts = foil_options(foil, settings)
     keys = ("foil_thrust_n", "foil_thrust_horizontal_n", "heave_std_m", "pitch_std_rad",
             "aoa_std_rad", "emerged_time_frac")  # fmt: skip
     out = {k: np.zeros(hs.size) for k in keys}
@@ -149,11 +154,7 @@ def model_test_reductions(
     (comps,) = case_components(tp_s, beta, speed_m_s, n_steps * dt, settings.model_copy(
         update={"n_realisations": 1}))  # fmt: skip
     foil = _foil_spec(ship)
-    opts = FoilOptions(
-        section=foil.section, reynolds_number=foil.reynolds_number, constants=foil.constants,
-        unsteady_lift=foil.unsteady_lift, large_angle=foil.large_angle,
-        emergence_depth_m=settings.emergence_depth_m,
-    )  # fmt: skip
+    opts = foil_options(foil, settings)
     r = run_two_way(ctx.model, ctx.fit, geom, comps, hs, speed_m_s, beta, dt,
                     int(math.ceil(START_S / dt)), n_steps, opts, ramp_s=RAMP_S)  # fmt: skip
     sol = solve_motions(ctx.model, speed_m_s, beta + comps.dtheta[0], comps.omega[0])

@@ -47,34 +47,44 @@ def bilinear_in_time(arrays, it0, it1, wt, col, w_space, inside):
     out = np.zeros((nk, n))
     bad0 = np.zeros(n, dtype=np.bool_)
     bad1 = np.zeros(n, dtype=np.bool_)
-    key = arrays[0]
     w = np.empty(4)
     for j in range(n):
-        for lev in range(2):
-            it = it0[j] if lev == 0 else it1[j]
-            wlev = 1.0 - wt[j] if lev == 0 else wt[j]
-            ok = inside[j]
-            for c in range(4):
-                if not np.isfinite(key[it, col[c, j]]):
-                    ok = False
-            wl = wlev if ok else 0.0
-            for c in range(4):
-                w[c] = wl * w_space[c, j]
-            k = 0
-            for arr in arrays:
-                if ok:
-                    s = 0.0
-                    for c in range(4):
-                        s += w[c] * np.float64(arr[it, col[c, j]])
-                    out[k, j] += s
-                else:
-                    out[k, j] += 0.0
-                k += 1
-            if lev == 0:
-                bad0[j] = not ok
-            else:
-                bad1[j] = not ok
+        _add_point(arrays, j, it0[j], it1[j], wt[j], inside[j], col[:, j], w_space[:, j], w, out,
+                   bad0, bad1)  # fmt: skip
     return out, bad0, bad1
+
+
+@numba.njit(cache=True)
+def _add_point(arrays, j, it_lo, it_hi, wt_hi, on_grid, col, cw, w, out, bad0, bad1):
+    """Add point ``j``'s two time levels (``it_lo`` weighted ``1 - wt_hi``, ``it_hi``
+    weighted ``wt_hi``) of its four corners (nodes ``col``, bilinear weights ``cw``) to
+    ``out[:, j]``; a level with a corner invalid in ``arrays[0]``, or a point off the grid,
+    adds 0 and is flagged in ``bad0`` / ``bad1``. ``w`` is scratch of length 4."""
+    key = arrays[0]
+    for lev in range(2):
+        it = it_lo if lev == 0 else it_hi
+        wlev = 1.0 - wt_hi if lev == 0 else wt_hi
+        ok = on_grid
+        for c in range(4):
+            if not np.isfinite(key[it, col[c]]):
+                ok = False
+        wl = wlev if ok else 0.0
+        for c in range(4):
+            w[c] = wl * cw[c]
+        q = 0
+        for arr in arrays:
+            if ok:
+                s = 0.0
+                for c in range(4):
+                    s += w[c] * np.float64(arr[it, col[c]])
+                out[q, j] += s
+            else:
+                out[q, j] += 0.0
+            q += 1
+        if lev == 0:
+            bad0[j] = not ok
+        else:
+            bad1[j] = not ok
 
 
 @numba.njit(cache=True)
@@ -124,7 +134,6 @@ def sample_cached(
     it0 = np.zeros(n, dtype=np.int64)
     wt = np.zeros(n)
     inside = np.zeros(n, dtype=np.bool_)
-    key = arrays[0]
     nt, nlat, nlon = time_ns.size, glat.size, glon.size
     col = np.zeros(4, dtype=np.int64)
     cw = np.empty(4)
@@ -159,28 +168,5 @@ def sample_cached(
                     return 1, out, bad0, bad1, it0, wt, inside
             else:
                 col[c] = 0
-        for lev in range(2):
-            it = i0 if lev == 0 else i0 + 1
-            wlev = 1.0 - wtj if lev == 0 else wtj
-            ok = ins
-            for c in range(4):
-                if not np.isfinite(key[it, col[c]]):
-                    ok = False
-            wl = wlev if ok else 0.0
-            for c in range(4):
-                w[c] = wl * cw[c]
-            q = 0
-            for arr in arrays:
-                if ok:
-                    s = 0.0
-                    for c in range(4):
-                        s += w[c] * np.float64(arr[it, col[c]])
-                    out[q, j] += s
-                else:
-                    out[q, j] += 0.0
-                q += 1
-            if lev == 0:
-                bad0[j] = not ok
-            else:
-                bad1[j] = not ok
+        _add_point(arrays, j, i0, i0 + 1, wtj, ins, col, cw, w, out, bad0, bad1)
     return 0, out, bad0, bad1, it0, wt, inside
